@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(sparsebody VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SPARSEBODY_WERROR "Treat warnings in project code as errors" ON)
+option(SPARSEBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SPARSEBODY_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+
+# Project-wide warning set, applied per target so third-party code is untouched.
+add_library(sparsebody_warnings INTERFACE)
+target_compile_options(sparsebody_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wnon-virtual-dtor -Wold-style-cast -Wdouble-promotion
+  $<$<BOOL:${SPARSEBODY_WERROR}>:-Werror>)
+
+# Math is built optimised even in Debug: Eigen at -O0 makes the tests crawl.
+function(sparsebody_library name)
+  add_library(${name} ${ARGN})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE sparsebody_warnings)
+endfunction()
+
+# Data flow, left to right: core <- sim <- cli.
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(cli)
+
+if(SPARSEBODY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SPARSEBODY_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

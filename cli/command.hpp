@@ -1,0 +1,32 @@
+// Each subcommand registers itself on the app; its callback stores the exit status.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string_view>
+
+#include "core/result.hpp"
+#include "sim/motion_loader.hpp"
+
+namespace sparsebody::cli {
+
+struct ExitStatus {
+  int code = 0;
+};
+
+void register_sim(CLI::App& app, ExitStatus& status);
+void register_convert(CLI::App& app, ExitStatus& status);
+void register_demo(CLI::App& app, ExitStatus& status);
+void register_skeletons(CLI::App& app, ExitStatus& status);
+
+// Prints "sparsebody <command>: error: <message>" to stderr and returns 1.
+int fail(std::string_view command, const Error& error);
+
+// --units / --scheme, shared by every command that reads BVH.
+struct BvhInputOptions {
+  std::string units;
+  std::string scheme;
+  void add_to(CLI::App& cmd);
+  Result<MotionLoadOptions> to_load_options() const;
+};
+
+}  // namespace sparsebody::cli

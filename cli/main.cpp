@@ -1,0 +1,16 @@
+// sparsebody: the command-line tool. One subcommand per file in this folder.
+#include <CLI/CLI.hpp>
+
+#include "cli/command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sparsebody: full-body tracking from a VR headset and two controllers"};
+  app.require_subcommand(1);
+  sparsebody::cli::ExitStatus status;
+  sparsebody::cli::register_sim(app, status);
+  sparsebody::cli::register_convert(app, status);
+  sparsebody::cli::register_demo(app, status);
+  sparsebody::cli::register_skeletons(app, status);
+  CLI11_PARSE(app, argc, argv);
+  return status.code;
+}

@@ -1,0 +1,3 @@
+sparsebody_library(sparsebody_core STATIC
+  time.cpp rotation.cpp skeleton.cpp forward_kinematics.cpp device_sample.cpp)
+target_link_libraries(sparsebody_core PUBLIC Eigen3::Eigen)

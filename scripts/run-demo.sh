@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Sets everything up and runs the main job on the embedded defaults: for now, the
+# simulated-devices demo on a procedural walk-and-reach (no data from ../shared needed).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake --preset release
+cmake --build --preset release -j"$(nproc)"
+./build/release/cli/sparsebody demo --out-dir build/demo "$@"

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(sparsebody_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main sparsebody_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+sparsebody_test(core_tests
+  core/rotation_test.cpp core/skeleton_test.cpp core/forward_kinematics_test.cpp)
+target_link_libraries(core_tests PRIVATE sparsebody_core)
+
+sparsebody_test(sim_tests
+  sim/source_bvh_fixture.cpp sim/bvh_reader_test.cpp sim/bvh_writer_test.cpp
+  sim/length_units_test.cpp sim/retarget_test.cpp sim/resample_test.cpp
+  sim/device_simulator_test.cpp sim/device_log_test.cpp)
+target_link_libraries(sim_tests PRIVATE sparsebody_sim)
+
+sparsebody_test(cli_tests cli/cli_test.cpp sim/source_bvh_fixture.cpp)
+target_link_libraries(cli_tests PRIVATE sparsebody_sim)
+target_compile_definitions(cli_tests PRIVATE SPARSEBODY_CLI="$<TARGET_FILE:sparsebody>")
+add_dependencies(cli_tests sparsebody)
