@@ -27,9 +27,10 @@ function(sparsebody_library name)
   target_link_libraries(${name} PRIVATE sparsebody_warnings)
 endfunction()
 
-# Data flow, left to right: core <- sim <- cli.
+# Data flow, left to right: core <- sim <- pipeline <- cli.
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 if(SPARSEBODY_BUILD_TESTS)

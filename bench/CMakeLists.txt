@@ -3,3 +3,8 @@ find_package(benchmark REQUIRED)
 add_executable(sim_bench sim_bench.cpp)
 target_include_directories(sim_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sim_bench PRIVATE sparsebody_sim benchmark::benchmark_main sparsebody_warnings)
+
+add_executable(pipeline_bench pipeline_bench.cpp)
+target_include_directories(pipeline_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(pipeline_bench PRIVATE sparsebody_pipeline sparsebody_sim
+  benchmark::benchmark_main sparsebody_warnings)

@@ -17,6 +17,8 @@ void register_sim(CLI::App& app, ExitStatus& status);
 void register_convert(CLI::App& app, ExitStatus& status);
 void register_demo(CLI::App& app, ExitStatus& status);
 void register_skeletons(CLI::App& app, ExitStatus& status);
+void register_features(CLI::App& app, ExitStatus& status);
+void register_calibrate(CLI::App& app, ExitStatus& status);
 
 // Prints "sparsebody <command>: error: <message>" to stderr and returns 1.
 int fail(std::string_view command, const Error& error);

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   sparsebody::cli::register_convert(app, status);
   sparsebody::cli::register_demo(app, status);
   sparsebody::cli::register_skeletons(app, status);
+  sparsebody::cli::register_features(app, status);
+  sparsebody::cli::register_calibrate(app, status);
   CLI11_PARSE(app, argc, argv);
   return status.code;
 }

@@ -19,23 +19,10 @@ SimulatorSettings default_simulator_settings() {
     d.dropout_fraction = 0.002;
     d.dropout_mean_samples = 3.0;
   }
+  for (std::size_t d = 0; d < kDeviceCount; ++d)
+    s.devices[d].offset = default_device_offset(static_cast<DeviceRole>(d));
   s.devices[index(DeviceRole::head)].rate_hz = 90.0;
-  s.devices[index(DeviceRole::head)].offset.position = Vec3(0.0, 0.08, 0.11);
-  s.devices[index(DeviceRole::left_hand)].offset.position = Vec3(0.08, -0.02, 0.0);
-  s.devices[index(DeviceRole::right_hand)].offset.position = Vec3(-0.08, -0.02, 0.0);
   return s;
-}
-
-Joint device_joint(DeviceRole role) {
-  switch (role) {
-    case DeviceRole::head:
-      return Joint::head;
-    case DeviceRole::left_hand:
-      return Joint::left_wrist;
-    case DeviceRole::right_hand:
-      return Joint::right_wrist;
-  }
-  return Joint::head;
 }
 
 namespace {

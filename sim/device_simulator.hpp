@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/device_mounting.hpp"
 #include "core/device_sample.hpp"
 #include "core/motion.hpp"
 
@@ -28,13 +29,9 @@ struct SimulatorSettings {
   std::uint64_t seed = 1;
 };
 
-// Head 90 Hz, hands 60 Hz; eyes 8 cm above and 11 cm ahead of the head joint; grips 8
-// cm along the hand from the wrist; 1 mm / 0.5 degree noise, 1 ms timestamp jitter,
-// 0.2 % dropouts in bursts of 3, no clock offset.
+// Head 90 Hz, hands 60 Hz; devices mounted at default_device_offset(); 1 mm and 0.5
+// degree noise, 1 ms timestamp jitter, 0.2 % dropouts in bursts of 3, no clock offset.
 SimulatorSettings default_simulator_settings();
-
-// Which canonical joint carries each device.
-Joint device_joint(DeviceRole role);
 
 // Samples ordered by reported time. Jitter is limited to +-0.45 of a period so that a
 // device's own timestamps stay strictly increasing.

@@ -18,7 +18,16 @@ sparsebody_test(sim_tests
   sim/device_simulator_test.cpp sim/device_log_test.cpp)
 target_link_libraries(sim_tests PRIVATE sparsebody_sim)
 
-sparsebody_test(cli_tests cli/cli_test.cpp sim/source_bvh_fixture.cpp)
-target_link_libraries(cli_tests PRIVATE sparsebody_sim)
+sparsebody_test(pipeline_tests
+  pipeline/aligner_test.cpp pipeline/features_test.cpp pipeline/feature_window_test.cpp
+  pipeline/calibration_test.cpp)
+target_link_libraries(pipeline_tests PRIVATE sparsebody_pipeline sparsebody_sim)
+
+# Its own binary: it replaces the global operator new to count allocations.
+sparsebody_test(pipeline_no_allocation_test pipeline/no_allocation_test.cpp)
+target_link_libraries(pipeline_no_allocation_test PRIVATE sparsebody_pipeline)
+
+sparsebody_test(cli_tests cli/cli_test.cpp cli/features_cli_test.cpp sim/source_bvh_fixture.cpp)
+target_link_libraries(cli_tests PRIVATE sparsebody_sim sparsebody_pipeline)
 target_compile_definitions(cli_tests PRIVATE SPARSEBODY_CLI="$<TARGET_FILE:sparsebody>")
 add_dependencies(cli_tests sparsebody)

@@ -1,12 +1,12 @@
 // Runs the real sparsebody binary on fixtures the test writes itself.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "../sim/source_bvh_fixture.hpp"
+#include "run_cli.hpp"
 #include "sim/demo_motion.hpp"
 #include "sim/device_log.hpp"
 
@@ -15,22 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
-
+using testing::CliRun;
 CliRun run(const std::string& args) {
-  CliRun r;
-  const std::string cmd = std::string(SPARSEBODY_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return testing::run_cli(args);
 }
 
 class CliTest : public ::testing::Test {

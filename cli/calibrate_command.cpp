@@ -1,0 +1,47 @@
+#include <iostream>
+#include <memory>
+
+#include "cli/command.hpp"
+#include "pipeline/calibration.hpp"
+#include "pipeline/offline.hpp"
+#include "sim/device_log.hpp"
+
+namespace sparsebody::cli {
+namespace {
+
+struct CalibrateOptions {
+  std::string log;
+  std::string out;
+};
+
+int run_calibrate(const CalibrateOptions& o) {
+  auto samples = read_device_log(o.log);
+  if (!samples) return fail("calibrate", samples.error());
+  const OfflineAlignment aligned = align_offline(samples.value(), AlignerConfig{});
+  CalibrationEstimator estimator;
+  for (const AlignedFrame& f : aligned.frames) estimator.add(f);
+  auto c = estimator.result();
+  if (!c) return fail("calibrate", Error{o.log + ": " + c.error().message});
+  const Status st = save_calibration(o.out, c.value());
+  if (!st) return fail("calibrate", st.error());
+  std::cout << "sparsebody calibrate: standing headset height " << c.value().headset_height_m
+            << " m, controller span " << c.value().controller_span_m << " m ("
+            << (c.value().span_measured ? std::to_string(estimator.tpose_frames()) + " T-pose ticks"
+                                        : std::string("no T-pose seen: derived from height"))
+            << ") -> " << o.out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void register_calibrate(CLI::App& app, ExitStatus& status) {
+  auto o = std::make_shared<CalibrateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate", "Measure height and arm span from a device log; save the scaled skeleton");
+  cmd->add_option("--log", o->log, "Device log: stand upright, and hold a T-pose for a second")
+      ->required();
+  cmd->add_option("--out", o->out, "Calibration file to write (TOML)")->required();
+  cmd->callback([o, &status] { status.code = run_calibrate(*o); });
+}
+
+}  // namespace sparsebody::cli
