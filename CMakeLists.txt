@@ -27,10 +27,13 @@ function(sparsebody_library name)
   target_link_libraries(${name} PRIVATE sparsebody_warnings)
 endfunction()
 
-# Data flow, left to right: core <- sim <- pipeline <- cli.
+# Data flow, left to right: core <- sim <- pipeline <- model <- cli; dataset (training
+# export) joins sim and pipeline.
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(pipeline)
+add_subdirectory(model)
+add_subdirectory(dataset)
 add_subdirectory(cli)
 
 if(SPARSEBODY_BUILD_TESTS)

@@ -1,7 +1,8 @@
 add_executable(sparsebody
   main.cpp command.cpp sim_command.cpp convert_command.cpp demo_command.cpp
   skeletons_command.cpp
-  features_command.cpp calibrate_command.cpp)
+  features_command.cpp calibrate_command.cpp dataset_command.cpp
+  model_info_command.cpp)
 target_include_directories(sparsebody PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(fmt REQUIRED)
-target_link_libraries(sparsebody PRIVATE sparsebody_sim sparsebody_pipeline fmt::fmt CLI11::CLI11 sparsebody_warnings)
+target_link_libraries(sparsebody PRIVATE sparsebody_sim sparsebody_pipeline sparsebody_dataset sparsebody_model fmt::fmt CLI11::CLI11 sparsebody_warnings)

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   sparsebody::cli::register_skeletons(app, status);
   sparsebody::cli::register_features(app, status);
   sparsebody::cli::register_calibrate(app, status);
+  sparsebody::cli::register_dataset(app, status);
+  sparsebody::cli::register_model_info(app, status);
   CLI11_PARSE(app, argc, argv);
   return status.code;
 }

@@ -31,3 +31,12 @@ sparsebody_test(cli_tests cli/cli_test.cpp cli/features_cli_test.cpp sim/source_
 target_link_libraries(cli_tests PRIVATE sparsebody_sim sparsebody_pipeline)
 target_compile_definitions(cli_tests PRIVATE SPARSEBODY_CLI="$<TARGET_FILE:sparsebody>")
 add_dependencies(cli_tests sparsebody)
+
+sparsebody_test(model_tests model/parity_test.cpp model/model_file_test.cpp)
+target_link_libraries(model_tests PRIVATE sparsebody_model)
+target_compile_definitions(model_tests PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Python training code, end to end on a tiny dataset (a few seconds per stage).
+add_test(NAME training_smoke
+  COMMAND bash ${PROJECT_SOURCE_DIR}/training/smoke_test.sh $<TARGET_FILE:sparsebody>)
+set_tests_properties(training_smoke PROPERTIES TIMEOUT 900)

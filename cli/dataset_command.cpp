@@ -1,0 +1,60 @@
+#include <iostream>
+#include <memory>
+
+#include "cli/command.hpp"
+#include "dataset/dataset_export.hpp"
+
+namespace sparsebody::cli {
+namespace {
+
+struct DatasetCliOptions {
+  std::string bvh;
+  std::string out;
+  DatasetOptions options;
+  bool no_yaw = false;
+};
+
+int run_dataset(const DatasetCliOptions& o) {
+  auto files = find_bvh_files(o.bvh);
+  if (!files) return fail("dataset", files.error());
+  DatasetOptions options = o.options;
+  options.random_yaw = !o.no_yaw;
+  auto summary = export_dataset(files.value(), o.out, options);
+  if (!summary) return fail("dataset", summary.error());
+  const DatasetSummary& s = summary.value();
+  for (const auto& why : s.skipped)
+    std::cerr << "sparsebody dataset: warning: skipped " << why << "\n";
+  std::cout << "sparsebody dataset: " << s.takes << " takes (" << s.train_takes << " train, "
+            << s.validation_takes << " validation), " << s.frames << " ticks at " << options.rate_hz
+            << " Hz x " << options.augmentations << " augmentations -> " << o.out
+            << (s.skipped.empty() ? "" : "; " + std::to_string(s.skipped.size()) + " skipped")
+            << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void register_dataset(CLI::App& app, ExitStatus& status) {
+  auto o = std::make_shared<DatasetCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "dataset",
+      "Export training data: canonical motion plus pipeline features of simulated devices");
+  cmd->add_option("--bvh", o->bvh, "A BVH file or a folder searched recursively")->required();
+  cmd->add_option("--out", o->out, "Output safetensors file")->required();
+  cmd->add_option("--rate", o->options.rate_hz, "Model tick rate")
+      ->check(CLI::Range(1.0, 240.0))
+      ->capture_default_str();
+  cmd->add_option("--augmentations", o->options.augmentations,
+                  "Simulated-device runs per take, each with its own noise and yaw")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->add_option("--validation-fraction", o->options.validation_fraction,
+                  "Share of takes held out for validation (by a hash of the take name)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--seed", o->options.seed, "Seed for noise and yaw")->capture_default_str();
+  cmd->add_flag("--no-yaw", o->no_yaw, "Keep each take's own heading");
+  cmd->callback([o, &status] { status.code = run_dataset(*o); });
+}
+
+}  // namespace sparsebody::cli

@@ -1,0 +1,96 @@
+#include "model/model_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/features.hpp"
+
+namespace sparsebody {
+
+Result<ModelFile> load_model_file(const std::string& path) {
+  auto file = SafetensorsFile::read(path);
+  if (!file) return file.error();
+  return parse_model_file(std::move(file.value()));
+}
+
+Result<ModelFile> parse_model_file(SafetensorsFile file) {
+  const std::string& src = file.source();
+  const auto& meta = file.metadata();
+  const auto get = [&](const std::string& key) -> const std::string* {
+    const auto it = meta.find(key);
+    return it == meta.end() ? nullptr : &it->second;
+  };
+  const auto bad = [&](const std::string& key, const std::string& what) {
+    return Error{src + ": metadata '" + key + "' " + what};
+  };
+  const std::string* format = get("format");
+  if (!format || *format != "sparsebody-model")
+    return bad("format", "must be 'sparsebody-model'; is this a sparsebody weight file?");
+  const std::string* version = get("format_version");
+  if (!version || *version != "1") return bad("format_version", "must be 1; re-export the model");
+  const std::string* fv = get("feature_version");
+  if (!fv || *fv != std::to_string(kFeatureVersion))
+    return bad("feature_version", "must be " + std::to_string(kFeatureVersion) +
+                                      " (this build's features); retrain or use a matching build");
+  ModelFile m;
+  const std::string* kind = get("model");
+  if (!kind) return bad("model", "is missing");
+  if (*kind == "sparsebody")
+    m.kind = ModelKind::sparsebody;
+  else if (*kind == "lstm")
+    m.kind = ModelKind::lstm;
+  else if (*kind == "avatarposer")
+    m.kind = ModelKind::avatarposer;
+  else
+    return bad("model", "'" + *kind + "' is not sparsebody, lstm or avatarposer");
+  const std::string* rate = get("rate_hz");
+  try {
+    m.rate_hz = rate ? std::stod(*rate) : 0.0;
+  } catch (...) {
+    m.rate_hz = 0.0;
+  }
+  if (!(m.rate_hz > 0.0 && m.rate_hz < 1000.0)) return bad("rate_hz", "must be a positive rate");
+  if (const std::string* h = get("data_hash")) m.data_hash = *h;
+
+  const std::string* arch = get("architecture");
+  if (!arch) return bad("architecture", "is missing");
+  const nlohmann::json j = nlohmann::json::parse(*arch, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return bad("architecture", "is not a JSON object");
+  struct Field {
+    const char* key;
+    int* value;
+    int lo, hi;
+  };
+  Architecture& a = m.arch;
+  const Field fields[] = {{"window", &a.window, 2, 512},
+                          {"d_model", &a.d_model, 2, 4096},
+                          {"heads", &a.heads, 1, 64},
+                          {"ff", &a.ff, 1, 16384},
+                          {"encoder_layers", &a.encoder_layers, 1, 64},
+                          {"me_mapped", &a.me_mapped, 1, 4096},
+                          {"lstm_hidden", &a.lstm_hidden, 1, 4096},
+                          {"lstm_layers", &a.lstm_layers, 1, 16},
+                          {"me_cadence", &a.me_cadence, 1, 1000},
+                          {"ap_window", &a.ap_window, 1, 512},
+                          {"ap_d_model", &a.ap_d_model, 2, 4096},
+                          {"ap_heads", &a.ap_heads, 1, 64},
+                          {"ap_ff", &a.ap_ff, 1, 16384},
+                          {"ap_layers", &a.ap_layers, 1, 64}};
+  for (const Field& f : fields) {
+    if (!j.contains(f.key) || !j[f.key].is_number_integer())
+      return bad("architecture", std::string("lacks the integer '") + f.key + "'");
+    const auto v = j[f.key].get<std::int64_t>();
+    if (v < f.lo || v > f.hi)
+      return bad("architecture",
+                 std::string("'") + f.key + "' = " + std::to_string(v) + " is out of range");
+    *f.value = static_cast<int>(v);
+  }
+  if (a.d_model % a.heads != 0) return bad("architecture", "d_model must be a multiple of heads");
+  if (a.ap_d_model % a.ap_heads != 0)
+    return bad("architecture", "ap_d_model must be a multiple of ap_heads");
+  if (a.ap_window > 60) return bad("architecture", "ap_window must be at most 60");
+  if (a.window != 60) return bad("architecture", "window must be 60 (the pipeline's window)");
+  m.weights = std::move(file);
+  return m;
+}
+
+}  // namespace sparsebody

@@ -1,0 +1,39 @@
+// A model weight file: safetensors whose metadata carries everything needed to build the
+// network (architecture, feature version, tick rate, training data hash). The loader
+// checks all of it, and every tensor's shape, before anything runs.
+#pragma once
+
+#include <string>
+
+#include "core/result.hpp"
+#include "core/safetensors.hpp"
+
+namespace sparsebody {
+
+enum class ModelKind { sparsebody, lstm, avatarposer };
+
+struct Architecture {
+  int window = 60;  // sparse encoder window
+  int d_model = 64, heads = 4, ff = 128, encoder_layers = 2;
+  int me_mapped = 64, lstm_hidden = 128, lstm_layers = 3, me_cadence = 5;
+  int ap_window = 40, ap_d_model = 256, ap_heads = 8, ap_ff = 512, ap_layers = 3;
+};
+
+struct ModelFile {
+  ModelKind kind = ModelKind::sparsebody;
+  Architecture arch;
+  double rate_hz = 30.0;
+  std::string data_hash;
+  SafetensorsFile weights;
+
+  // The float tensor `name` with exactly `shape`, or an Error naming file and tensor.
+  Result<std::span<const float>> tensor(const std::string& name,
+                                        std::vector<std::int64_t> shape) const {
+    return weights.f32(name, shape);
+  }
+};
+
+Result<ModelFile> load_model_file(const std::string& path);
+Result<ModelFile> parse_model_file(SafetensorsFile file);
+
+}  // namespace sparsebody

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# CI smoke run of the training code (ctest: training_smoke): a tiny dataset exported by the
+# C++ tool from procedural motion, a few seconds of every training stage, export, and the
+# C++ runtime loading and running every exported model. Usage: smoke_test.sh SPARSEBODY_CLI
+set -euo pipefail
+cli=$(realpath "$1")
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/bvh"
+for s in 1 2 3 4; do
+  "$cli" demo --out-dir "$work/demo$s" --seconds 5 --seed "$s" > /dev/null
+  cp "$work/demo$s/walk_and_reach.bvh" "$work/bvh/take_$s.bvh"
+done
+"$cli" dataset --bvh "$work/bvh" --out "$work/data.safetensors" --augmentations 1 --validation-fraction 0.5
+cd "$here"
+/usr/bin/python3 -m sparsebody_train.train --data "$work/data.safetensors" --out "$work/train" \
+  --minutes prior=0.05,encoder=0.05,sparsebody=0.05,lstm=0.05,avatarposer=0.05
+/usr/bin/python3 -m sparsebody_train.train --data "$work/data.safetensors" --out "$work/train" \
+  --stages lstm --minutes lstm=0.08 --resume
+/usr/bin/python3 -m sparsebody_train.export --train "$work/train" --out "$work/weights"
+test -s "$work/train/lstm_loss.csv"
+for m in sparsebody lstm avatarposer; do
+  "$cli" model-info --model "$work/weights/$m.safetensors"
+done
+echo "training smoke test passed"

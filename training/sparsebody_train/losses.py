@@ -1,0 +1,48 @@
+"""Losses of the seed paper (R6D, MPJPE, MPJVE; per-frame velocities) and AvatarPoser's."""
+import torch
+
+from .geometry import JOINTS, forward_kinematics, rot6d_to_matrix
+
+
+def fk_from_6d(pose6d, skeleton):
+    """pose6d [B, T, 132], skeleton [B, 22, 3] -> joints [B, T, 22, 3] (pelvis at origin)."""
+    r = rot6d_to_matrix(pose6d.reshape(*pose6d.shape[:-1], JOINTS, 6))
+    joints, _ = forward_kinematics(r, skeleton[:, None])
+    return joints
+
+
+def r6d_norm(pred, true):
+    """Mean over frames and joints of the L2 norm of the 6D difference."""
+    d = (pred - true).reshape(*pred.shape[:-1], JOINTS, 6)
+    return d.norm(dim=-1).mean()
+
+
+def sequence_losses(pred6d, true6d, skeleton, velocity_weight=1.0):
+    pj = fk_from_6d(pred6d, skeleton)
+    tj = fk_from_6d(true6d, skeleton)
+    rot = r6d_norm(pred6d, true6d)
+    mpjpe = (pj - tj).norm(dim=-1).mean()
+    vel = ((pj[:, 1:] - pj[:, :-1]) - (tj[:, 1:] - tj[:, :-1])).norm(dim=-1).mean()
+    total = rot + mpjpe + velocity_weight * vel
+    return total, {"r6d": rot.item(), "mpjpe_m": mpjpe.item(), "mpjve_m_per_frame": vel.item()}
+
+
+def motion_losses(pred, true, skeleton):
+    """Prior reconstruction: 6D + translation MSE, their frame-difference MSE, FK MPJPE."""
+    rc = ((pred - true) ** 2).mean()
+    vel = (((pred[:, 1:] - pred[:, :-1]) - (true[:, 1:] - true[:, :-1])) ** 2).mean()
+    pj = fk_from_6d(pred[..., :132], skeleton)
+    tj = fk_from_6d(true[..., :132], skeleton)
+    xyz = (pj - tj).norm(dim=-1).mean()
+    total = rc + 10.0 * vel + xyz
+    return total, {"rc": rc.item(), "vel": vel.item(), "mpjpe_m": xyz.item()}
+
+
+def avatarposer_losses(pred, true, skeleton):
+    glob = (pred[:, :6] - true[:, :6]).abs().mean()
+    local = (pred[:, 6:] - true[:, 6:]).abs().mean()
+    pj = fk_from_6d(pred[:, None], skeleton)
+    tj = fk_from_6d(true[:, None], skeleton)
+    pos = (pj - tj).abs().mean()
+    total = 0.02 * glob + local + pos
+    return total, {"global": glob.item(), "local": local.item(), "pos": pos.item()}

@@ -1,0 +1,136 @@
+"""The networks. Every size comes from an architecture dict that is saved into the
+exported weights' metadata, so the C++ runtime builds exactly what was trained."""
+import math
+
+import torch
+from torch import nn
+
+FEATURES = 54
+POSE = 22 * 6          # root global orientation + 21 local rotations, 6D each
+MOTION = POSE + 3      # plus root translation relative to the window's first frame
+WINDOW = 60
+
+DEFAULT_ARCH = {
+    "window": WINDOW,
+    "d_model": 64, "heads": 4, "ff": 128, "encoder_layers": 2, "decoder_layers": 2,
+    "dropout": 0.1,
+    "me_mapped": 64, "lstm_hidden": 128, "lstm_layers": 3, "lstm_dropout": 0.2,
+    "me_cadence": 5,
+    "ap_window": 40, "ap_d_model": 256, "ap_heads": 8, "ap_ff": 512, "ap_layers": 3,
+}
+
+
+def sinusoidal(length, d):
+    pos = torch.arange(length, dtype=torch.float32).unsqueeze(1)
+    div = torch.exp(torch.arange(0, d, 2, dtype=torch.float32) * (-math.log(10000.0) / d))
+    pe = torch.zeros(length, d)
+    pe[:, 0::2] = torch.sin(pos * div)
+    pe[:, 1::2] = torch.cos(pos * div)
+    return pe
+
+
+class WindowEncoder(nn.Module):
+    """MotionCLIP-style encoder: per-frame Linear, a learnt query token in front,
+    sinusoidal positions, post-norm transformer layers; the query's output is the latent."""
+
+    def __init__(self, in_dim, arch, activation="gelu"):
+        super().__init__()
+        d = arch["d_model"]
+        self.input = nn.Linear(in_dim, d)
+        self.query = nn.Parameter(torch.randn(d) * 0.02)
+        self.register_buffer("positions", sinusoidal(arch["window"] + 1, d), persistent=False)
+        layer = nn.TransformerEncoderLayer(d, arch["heads"], arch["ff"], arch["dropout"],
+                                           activation=activation, batch_first=True)
+        self.layers = nn.ModuleList([_clone(layer) for _ in range(arch["encoder_layers"])])
+
+    def forward(self, x):  # x [B, T, in_dim] -> [B, d]
+        h = self.input(x)
+        q = self.query.expand(h.shape[0], 1, -1)
+        h = torch.cat([q, h], dim=1) + self.positions[: h.shape[1] + 1]
+        for layer in self.layers:
+            h = layer(h)
+        return h[:, 0]
+
+
+class MotionPrior(nn.Module):
+    """Transformer autoencoder over 60-frame windows of full-body motion. There is no
+    CLIP here: the latent is learnt from motion alone."""
+
+    def __init__(self, arch):
+        super().__init__()
+        d = arch["d_model"]
+        self.encoder = WindowEncoder(MOTION, arch)
+        self.register_buffer("queries", sinusoidal(arch["window"], d), persistent=False)
+        layer = nn.TransformerDecoderLayer(d, arch["heads"], arch["ff"], arch["dropout"],
+                                           activation="gelu", batch_first=True)
+        self.decoder = nn.TransformerDecoder(layer, arch["decoder_layers"])
+        self.output = nn.Linear(d, MOTION)
+
+    def decode(self, z):  # z [B, d] -> [B, 60, MOTION]
+        q = self.queries.expand(z.shape[0], -1, -1)
+        return self.output(self.decoder(q, z.unsqueeze(1)))
+
+    def forward(self, motion):
+        z = self.encoder(motion)
+        return self.decode(z), z
+
+
+class SparseEncoder(nn.Module):
+    """Maps a causal 60-frame window of the 54 features into the prior's latent space."""
+
+    def __init__(self, arch):
+        super().__init__()
+        self.encoder = WindowEncoder(FEATURES, arch)
+
+    def forward(self, features):
+        return self.encoder(features)
+
+
+class SequenceModel(nn.Module):
+    """Linear(latent -> 64) motion embedding concatenated with X_t, a 3 x 128 LSTM, and a
+    linear head to 22 x 6D. Without the embedding it is baseline (b)."""
+
+    def __init__(self, arch, use_embedding=True):
+        super().__init__()
+        self.use_embedding = use_embedding
+        extra = arch["me_mapped"] if use_embedding else 0
+        if use_embedding:
+            self.me_mapper = nn.Linear(arch["d_model"], arch["me_mapped"])
+        self.lstm = nn.LSTM(FEATURES + extra, arch["lstm_hidden"], arch["lstm_layers"],
+                            dropout=arch["lstm_dropout"], batch_first=True)
+        self.head = nn.Linear(arch["lstm_hidden"], POSE)
+
+    def forward(self, features, embedding=None, state=None):
+        x = features
+        if self.use_embedding:
+            x = torch.cat([self.me_mapper(embedding), features], dim=-1)
+        h, state = self.lstm(x, state)
+        return self.head(h), state
+
+
+class AvatarPoser(nn.Module):
+    """Baseline (a), AvatarPoser-style: 40-frame window, Linear embedding, 3 post-norm
+    layers of 8 heads at width 256 (feed-forward 512 to fit these CPUs; the original uses
+    PyTorch's default 2048), last token -> global orientation and 21 local rotations."""
+
+    def __init__(self, arch):
+        super().__init__()
+        d = arch["ap_d_model"]
+        self.input = nn.Linear(FEATURES, d)
+        layer = nn.TransformerEncoderLayer(d, arch["ap_heads"], arch["ap_ff"], arch["dropout"],
+                                           activation="relu", batch_first=True)
+        self.layers = nn.ModuleList([_clone(layer) for _ in range(arch["ap_layers"])])
+        self.global_head = nn.Sequential(nn.Linear(d, d), nn.ReLU(), nn.Linear(d, 6))
+        self.local_head = nn.Sequential(nn.Linear(d, d), nn.ReLU(), nn.Linear(d, POSE - 6))
+
+    def forward(self, window):  # [B, 40, 54] -> [B, 132]
+        h = self.input(window)
+        for layer in self.layers:
+            h = layer(h)
+        last = h[:, -1]
+        return torch.cat([self.global_head(last), self.local_head(last)], dim=-1)
+
+
+def _clone(layer):
+    import copy
+    return copy.deepcopy(layer)

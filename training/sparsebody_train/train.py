@@ -1,0 +1,311 @@
+"""Trains every network on a dataset exported by `sparsebody dataset`.
+
+    /usr/bin/python3 -m sparsebody_train.train --data DATA.safetensors --out DIR \
+        [--stages prior,encoder,embeddings,sparsebody,lstm,avatarposer] [--minutes ...] [--resume]
+
+Each stage trains for a wall-clock budget (fits a 2-core machine), checkpoints every few
+minutes and at its end, and `--resume` continues where a stage stopped. Progress lines give
+loss and ETA; loss curves go to DIR/<stage>_loss.csv and .png. Under torchrun the same script
+runs data-parallel (DistributedDataParallel, gloo or nccl): each rank draws its own batches,
+rank 0 writes checkpoints and logs.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+import time
+
+import numpy as np
+import torch
+import torch.distributed as dist
+
+from . import losses
+from .data import Dataset, WindowSampler, to_tensor
+from .models import DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel, SparseEncoder
+
+STAGES = ["prior", "encoder", "embeddings", "sparsebody", "lstm", "avatarposer"]
+DEFAULT_MINUTES = {"prior": 8, "encoder": 8, "embeddings": 0, "sparsebody": 12, "lstm": 10,
+                   "avatarposer": 12}
+BATCH = {"prior": 64, "encoder": 64, "sparsebody": 32, "lstm": 32, "avatarposer": 64}
+LR = {"prior": 1e-3, "encoder": 1e-3, "sparsebody": 2e-3, "lstm": 2e-3, "avatarposer": 1e-3}
+SEQ_LENGTH = 90   # LSTM training windows (3 s at 30 Hz)
+BURN_IN = 15      # frames before the loss applies, as the seed does
+
+
+class Run:
+    def __init__(self):
+        self.distributed = int(os.environ.get("WORLD_SIZE", "1")) > 1
+        if self.distributed:
+            dist.init_process_group("nccl" if torch.cuda.is_available() else "gloo")
+        self.rank = dist.get_rank() if self.distributed else 0
+        self.world = dist.get_world_size() if self.distributed else 1
+        self.device = torch.device("cuda", int(os.environ.get("LOCAL_RANK", 0))) \
+            if torch.cuda.is_available() else torch.device("cpu")
+
+    def wrap(self, model):
+        model.to(self.device)
+        if self.distributed:
+            return torch.nn.parallel.DistributedDataParallel(model)
+        return model
+
+    def log(self, *args):
+        if self.rank == 0:
+            print(*args, flush=True)
+
+
+def unwrap(m):
+    return m.module if hasattr(m, "module") else m
+
+
+class Stage:
+    """Time-budgeted training loop with cosine learning rate, checkpoints and curves."""
+
+    def __init__(self, run, name, out, model, minutes, resume, extra_state=None):
+        self.run, self.name, self.out, self.model = run, name, out, model
+        self.budget = minutes * 60.0
+        self.opt = torch.optim.Adam(model.parameters(), lr=LR[name])
+        self.step, self.elapsed, self.curve = 0, 0.0, []
+        self.path = os.path.join(out, f"{name}.ckpt")
+        if resume and os.path.exists(self.path):
+            ck = torch.load(self.path, map_location="cpu")
+            unwrap(model).load_state_dict(ck["model"])
+            self.opt.load_state_dict(ck["optimizer"])
+            self.step, self.elapsed, self.curve = ck["step"], ck["elapsed"], ck["curve"]
+            run.log(f"[{name}] resumed at step {self.step}, {self.elapsed / 60:.1f} of "
+                    f"{minutes:.1f} min done")
+
+    def done(self):
+        return self.elapsed >= self.budget
+
+    def train(self, batch_fn, val_fn):
+        last_save = last_print = time.time()
+        start = time.time() - self.elapsed
+        while not self.done():
+            frac = min(1.0, self.elapsed / max(self.budget, 1e-9))
+            for g in self.opt.param_groups:
+                g["lr"] = LR[self.name] * (0.05 + 0.95 * 0.5 * (1 + np.cos(np.pi * frac)))
+            self.model.train()
+            loss, parts = batch_fn()
+            self.opt.zero_grad(set_to_none=True)
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(self.model.parameters(), 1.0)
+            self.opt.step()
+            self.step += 1
+            self.elapsed = time.time() - start
+            now = time.time()
+            if now - last_print > 20 or self.done():
+                self.model.eval()
+                with torch.no_grad():
+                    val, _ = val_fn()
+                self.curve.append([self.step, round(self.elapsed, 1), float(loss), float(val)])
+                eta = max(0.0, self.budget - self.elapsed)
+                detail = " ".join(f"{k}={v:.4g}" for k, v in parts.items())
+                self.run.log(f"[{self.name}] step {self.step} loss {float(loss):.4f} val {float(val):.4f} "
+                             f"({detail}) {self.elapsed / 60:.1f}/{self.budget / 60:.1f} min, "
+                             f"ETA {eta / 60:.1f} min")
+                last_print = now
+            if now - last_save > 120 or self.done():
+                self.save()
+                last_save = now
+        self.save()
+        self.write_curve()
+
+    def save(self):
+        if self.run.rank != 0:
+            return
+        tmp = self.path + ".tmp"
+        torch.save({"model": unwrap(self.model).state_dict(), "optimizer": self.opt.state_dict(),
+                    "step": self.step, "elapsed": self.elapsed, "curve": self.curve}, tmp)
+        os.replace(tmp, self.path)
+
+    def write_curve(self):
+        if self.run.rank != 0 or not self.curve:
+            return
+        with open(os.path.join(self.out, f"{self.name}_loss.csv"), "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["step", "seconds", "train_loss", "validation_loss"])
+            w.writerows(self.curve)
+        try:
+            import matplotlib
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+            c = np.array(self.curve)
+            plt.figure(figsize=(6, 4))
+            plt.plot(c[:, 0], c[:, 2], label="train")
+            plt.plot(c[:, 0], c[:, 3], label="validation")
+            plt.yscale("log")
+            plt.xlabel("step")
+            plt.ylabel("loss")
+            plt.title(self.name)
+            plt.legend()
+            plt.tight_layout()
+            plt.savefig(os.path.join(self.out, f"{self.name}_loss.png"), dpi=80)
+            plt.close()
+        except ImportError:
+            pass
+
+
+def load_checkpoint(out, name, model):
+    path = os.path.join(out, f"{name}.ckpt")
+    if not os.path.exists(path):
+        sys.exit(f"train: stage '{name}' has no checkpoint in {out}; train it first")
+    model.load_state_dict(torch.load(path, map_location="cpu")["model"])
+    return model
+
+
+def compute_embeddings(data, encoder, cadence, device, batch=512):
+    """Motion embedding of every frame as the runtime computes it: the encoder runs on the
+    causal window at frames 0, K, 2K, ... of each clip and each result is held for K frames."""
+    d = encoder.encoder.query.shape[0]
+    out = np.zeros((data.features.shape[0], d), dtype=np.float32)
+    starts, frames = [], []
+    for c in range(len(data.clip_start)):
+        s, n = int(data.clip_start[c]), int(data.clip_length[c])
+        for t in range(0, n, cadence):
+            starts.append(s)
+            frames.append(s + t)
+    starts, frames = np.array(starts), np.array(frames)
+    offs = np.arange(-59, 1)
+    encoder.eval()
+    with torch.no_grad():
+        for i in range(0, len(frames), batch):
+            idx = np.maximum(frames[i:i + batch, None] + offs[None], starts[i:i + batch, None])
+            z = encoder(to_tensor(data.features[idx]).to(device)).cpu().numpy()
+            for k, f in enumerate(frames[i:i + batch]):
+                clip = data.frame_clip[f]
+                end = min(f + cadence, int(data.clip_start[clip] + data.clip_length[clip]))
+                out[f:end] = z[k]
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--stages", default=",".join(STAGES))
+    p.add_argument("--minutes", default="", help="per-stage budgets, e.g. prior=8,lstm=10")
+    p.add_argument("--resume", action="store_true")
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--no-velocity-loss", action="store_true", help="ablation: drop the MPJVE term")
+    args = p.parse_args(argv)
+
+    torch.set_num_threads(args.threads)
+    run = Run()
+    torch.manual_seed(args.seed + run.rank)
+    os.makedirs(args.out, exist_ok=True)
+    minutes = dict(DEFAULT_MINUTES)
+    for item in filter(None, args.minutes.split(",")):
+        k, v = item.split("=")
+        minutes[k] = float(v)
+    stages = args.stages.split(",")
+    for s in stages:
+        if s not in STAGES:
+            sys.exit(f"train: unknown stage '{s}'; stages are {', '.join(STAGES)}")
+
+    data = Dataset(args.data)
+    arch = dict(DEFAULT_ARCH)
+    with open(os.path.join(args.out, "architecture.json"), "w") as f:
+        json.dump({"architecture": arch, "data": os.path.abspath(args.data),
+                   "data_hash": data.meta.get("source_hash"), "rate_hz": data.rate}, f, indent=1)
+    train = WindowSampler(data, "train", args.seed * 1000 + run.rank)
+    val_split = "validation" if len(data.split_clips("validation")) else "train"
+    if val_split == "train":
+        run.log("train: warning: the dataset has no validation takes; validating on training takes")
+    val = WindowSampler(data, val_split, 12345)  # fixed draws: comparable validation losses
+    dev = run.device
+    run.log(f"train: {len(train.clips)} train clips, {len(val.clips)} validation clips, "
+            f"{data.features.shape[0]} ticks at {data.rate} Hz, {run.world} process(es)")
+    val_fixed = {}
+
+    def fixed(key, make):
+        if key not in val_fixed:
+            val_fixed[key] = make()
+        return val_fixed[key]
+
+    def skel(clips):
+        return to_tensor(data.clip_skeleton[clips]).to(dev)
+
+    if "prior" in stages:
+        prior = run.wrap(MotionPrior(arch))
+
+        def prior_batch(sampler, n):
+            idx, clips = sampler.sequences(n, arch["window"])
+            m = to_tensor(data.motion(idx)).to(dev)
+            rec, _ = prior(m)
+            return losses.motion_losses(rec, m, skel(clips))
+        vb = fixed("prior", lambda: val.sequences(256, arch["window"]))
+
+        def prior_val():
+            m = to_tensor(data.motion(vb[0])).to(dev)
+            rec, _ = prior(m)
+            return losses.motion_losses(rec, m, skel(vb[1]))
+        Stage(run, "prior", args.out, prior, minutes["prior"], args.resume).train(
+            lambda: prior_batch(train, BATCH["prior"]), prior_val)
+
+    if "encoder" in stages:
+        prior = load_checkpoint(args.out, "prior", MotionPrior(arch)).to(dev).eval()
+        for q in prior.parameters():
+            q.requires_grad_(False)
+        enc = run.wrap(SparseEncoder(arch))
+
+        def enc_losses(idx, clips):
+            m = to_tensor(data.motion(idx)).to(dev)
+            z = enc(to_tensor(data.features[idx]).to(dev))
+            with torch.no_grad():
+                z_true = prior.encoder(m)
+            rec_loss, parts = losses.motion_losses(prior.decode(z), m, skel(clips))
+            latent = ((z - z_true) ** 2).mean()
+            parts["latent"] = latent.item()
+            return rec_loss + 0.1 * latent, parts
+        vb = fixed("encoder", lambda: val.causal_windows(256))
+        Stage(run, "encoder", args.out, enc, minutes["encoder"], args.resume).train(
+            lambda: enc_losses(*train.causal_windows(BATCH["encoder"])), lambda: enc_losses(*vb))
+
+    emb_path = os.path.join(args.out, "embeddings.npy")
+    if "embeddings" in stages and run.rank == 0:
+        enc = load_checkpoint(args.out, "encoder", SparseEncoder(arch)).to(dev)
+        t0 = time.time()
+        np.save(emb_path, compute_embeddings(data, enc, arch["me_cadence"], dev))
+        run.log(f"[embeddings] every {arch['me_cadence']} frames, {time.time() - t0:.0f} s -> {emb_path}")
+    if run.distributed:
+        dist.barrier()
+
+    velocity_weight = 0.0 if args.no_velocity_loss else 1.0
+    for name, use_me in (("sparsebody", True), ("lstm", False)):
+        if name not in stages:
+            continue
+        emb = np.load(emb_path, mmap_mode="r") if use_me else None
+        model = run.wrap(SequenceModel(arch, use_embedding=use_me))
+
+        def seq_losses(idx, clips, model=model, emb=emb):
+            x = to_tensor(data.features[idx]).to(dev)
+            me = to_tensor(emb[idx]).to(dev) if emb is not None else None
+            pred, _ = model(x, me)
+            true = to_tensor(data.rot6d[idx]).to(dev)
+            return losses.sequence_losses(pred[:, BURN_IN:], true[:, BURN_IN:], skel(clips),
+                                          velocity_weight)
+        vb = fixed("seq", lambda: val.sequences(128, SEQ_LENGTH))
+        Stage(run, name, args.out, model, minutes[name], args.resume).train(
+            lambda f=seq_losses: f(*train.sequences(BATCH[name], SEQ_LENGTH)),
+            lambda f=seq_losses: f(*vb))
+
+    if "avatarposer" in stages:
+        ap = run.wrap(AvatarPoser(arch))
+
+        def ap_losses(idx, clips):
+            pred = ap(to_tensor(data.features[idx]).to(dev))
+            true = to_tensor(data.rot6d[idx[:, -1]]).to(dev)
+            return losses.avatarposer_losses(pred, true, skel(clips))
+        vb = fixed("ap", lambda: val.causal_windows(256, arch["ap_window"]))
+        Stage(run, "avatarposer", args.out, ap, minutes["avatarposer"], args.resume).train(
+            lambda: ap_losses(*train.causal_windows(BATCH["avatarposer"], arch["ap_window"])),
+            lambda: ap_losses(*vb))
+
+    if run.distributed:
+        dist.destroy_process_group()
+
+
+if __name__ == "__main__":
+    main()
