@@ -28,12 +28,13 @@ function(sparsebody_library name)
 endfunction()
 
 # Data flow, left to right: core <- sim <- pipeline <- model <- cli; dataset (training
-# export) joins sim and pipeline.
+# export) joins sim and pipeline; eval runs models on dataset or simulated takes.
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(pipeline)
 add_subdirectory(model)
 add_subdirectory(dataset)
+add_subdirectory(eval)
 add_subdirectory(cli)
 
 if(SPARSEBODY_BUILD_TESTS)

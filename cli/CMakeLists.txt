@@ -2,7 +2,10 @@ add_executable(sparsebody
   main.cpp command.cpp sim_command.cpp convert_command.cpp demo_command.cpp
   skeletons_command.cpp
   features_command.cpp calibrate_command.cpp dataset_command.cpp
-  model_info_command.cpp)
+  model_info_command.cpp eval_command.cpp bench_command.cpp)
 target_include_directories(sparsebody PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(fmt REQUIRED)
-target_link_libraries(sparsebody PRIVATE sparsebody_sim sparsebody_pipeline sparsebody_dataset sparsebody_model fmt::fmt CLI11::CLI11 sparsebody_warnings)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(sparsebody PRIVATE sparsebody_sim sparsebody_pipeline sparsebody_dataset sparsebody_model sparsebody_eval nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11 sparsebody_warnings)
+target_compile_definitions(sparsebody PRIVATE SPARSEBODY_DEFAULT_MODEL_DIR="${PROJECT_SOURCE_DIR}/model/weights")
+target_compile_definitions(sparsebody PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   sparsebody::cli::register_calibrate(app, status);
   sparsebody::cli::register_dataset(app, status);
   sparsebody::cli::register_model_info(app, status);
+  sparsebody::cli::register_eval(app, status);
+  sparsebody::cli::register_bench(app, status);
   CLI11_PARSE(app, argc, argv);
   return status.code;
 }

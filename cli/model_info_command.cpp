@@ -10,7 +10,7 @@ namespace {
 int run_model_info(const std::string& path) {
   auto est = BodyEstimator::load(path, Skeleton::standard());
   if (!est) return fail("model-info", est.error());
-  const ModelFile& f = est.value().file();
+  const ModelFile& f = *est.value().file();
   // One tick through the network proves it runs, not just that it loads.
   BodyPose pose;
   FeatureFrame x{};

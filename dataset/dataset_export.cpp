@@ -9,6 +9,7 @@
 #include "core/forward_kinematics.hpp"
 #include "core/rotation.hpp"
 #include "core/safetensors.hpp"
+#include "dataset/take_simulation.hpp"
 #include "pipeline/features.hpp"
 #include "pipeline/offline.hpp"
 #include "sim/device_simulator.hpp"
@@ -99,12 +100,11 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
       const Motion m = turned(motion, yaw);
       SimulatorSettings sim = default_simulator_settings();
       sim.seed = options.seed * 1000003ULL + take * 131ULL + static_cast<std::uint64_t>(a);
-      const auto aligned = align_offline(simulate_devices(m, sim), align);
-      if (aligned.frames.empty()) continue;
-      const auto feats = compute_features(aligned.frames);
+      const SimulatedTake st = simulate_take(m, sim, align);
+      if (st.frames.empty()) continue;
       const auto clip = static_cast<std::int32_t>(clip_start.size());
       clip_start.push_back(static_cast<std::int32_t>(frame_clip.size()));
-      clip_length.push_back(static_cast<std::int32_t>(aligned.frames.size()));
+      clip_length.push_back(static_cast<std::int32_t>(st.frames.size()));
       clip_split.push_back(validation ? 1 : 0);
       clip_take.push_back(static_cast<std::int32_t>(take));
       for (const Vec3& o : m.skeleton.offsets)
@@ -113,23 +113,22 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
                        {"augmentation", a},
                        {"yaw", yaw},
                        {"split", validation ? "validation" : "train"},
-                       {"frames", aligned.frames.size()}});
-      for (std::size_t i = 0; i < aligned.frames.size(); ++i) {
-        const AlignedFrame& f = aligned.frames[i];
-        features.insert(features.end(), feats[i].begin(), feats[i].end());
-        const MotionFrame truth = sample_motion(m, ns_to_seconds(f.t_ns));
-        const JointPoses fk = forward_kinematics(m.skeleton, truth);
+                       {"frames", st.frames.size()}});
+      for (std::size_t i = 0; i < st.frames.size(); ++i) {
+        const AlignedFrame& f = st.frames[i];
+        features.insert(features.end(), st.features[i].begin(), st.features[i].end());
         for (std::size_t j = 0; j < kJointCount; ++j) {
-          const Rot6d r = rot6d_from_quat(truth.local_rotations[j]);
-          rot6d.insert(rot6d.end(), r.begin(), r.end());
-          for (int k = 0; k < 3; ++k) joints.push_back(static_cast<float>(fk[j].position[k]));
+          const Rot6d r = rot6d_from_quat(st.truth[i].local_rotations[j]);
+          for (double v : r) rot6d.push_back(static_cast<float>(v));
+          for (int k = 0; k < 3; ++k)
+            joints.push_back(static_cast<float>(st.truth_world[i][j].position[k]));
         }
         for (int k = 0; k < 3; ++k)
           head.push_back(static_cast<float>(f.poses[index(DeviceRole::head)].position[k]));
         frame_clip.push_back(clip);
         valid.push_back(f.valid() ? 1 : 0);
       }
-      take_frames += aligned.frames.size();
+      take_frames += st.frames.size();
     }
     if (take_frames == 0) {
       summary.skipped.push_back(file + ": too short to give a single tick");

@@ -2,6 +2,7 @@
 
 #include "core/device_mounting.hpp"
 #include "core/rotation.hpp"
+#include "model/ik_baseline.hpp"
 
 namespace sparsebody {
 
@@ -34,6 +35,13 @@ Result<BodyEstimator> BodyEstimator::from_file(ModelFile file, const Skeleton& s
   auto net = make_network(*e.file_);
   if (!net) return net.error();
   e.network_ = std::move(net.value());
+  e.skeleton_ = skeleton;
+  return e;
+}
+
+BodyEstimator BodyEstimator::ik_baseline(const Skeleton& skeleton) {
+  BodyEstimator e;
+  e.network_ = make_ik_baseline(skeleton);
   e.skeleton_ = skeleton;
   return e;
 }

@@ -23,14 +23,19 @@ class BodyEstimator {
   // Loads the weight file; the skeleton is the user's (standard, calibrated, or a take's).
   static Result<BodyEstimator> load(const std::string& path, const Skeleton& skeleton);
   static Result<BodyEstimator> from_file(ModelFile file, const Skeleton& skeleton);
+  // The non-learnt IK baseline (model/ik_baseline.hpp) behind the same interface.
+  static BodyEstimator ik_baseline(const Skeleton& skeleton);
 
   void reset();
   void set_skeleton(const Skeleton& s) { skeleton_ = s; }
+  // Default: the architecture's me_cadence. 1 = every tick.
+  void set_embedding_cadence(int ticks) { network_->set_embedding_cadence(ticks); }
+  int embedding_cadence() const { return network_->embedding_cadence(); }
   // One tick. `head_device` is the headset's world position this tick.
   void push(const FeatureFrame& features, const Vec3& head_device, bool input_valid, BodyPose& out);
 
-  const ModelFile& file() const { return *file_; }
-  double rate_hz() const { return file_->rate_hz; }
+  // Null for the IK baseline, which has no weight file.
+  const ModelFile* file() const { return file_.get(); }
 
  private:
   std::unique_ptr<ModelFile> file_;

@@ -82,6 +82,8 @@ class SparsebodyNetwork final : public PoseNetwork {
     lstm_.reset();
     ticks_ = 0;
   }
+  void set_embedding_cadence(int ticks) override { cadence_ = ticks > 0 ? ticks : 1; }
+  int embedding_cadence() const override { return cadence_; }
   void step(const ModelWindow& window, PoseVector& out) override {
     if (ticks_ % cadence_ == 0) {
       window_rows(window, window_, rows_);

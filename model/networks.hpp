@@ -37,6 +37,9 @@ class PoseNetwork {
   virtual void reset() = 0;
   // One tick: the window already holds this tick's features as its newest frame.
   virtual void step(const ModelWindow& window, PoseVector& out) = 0;
+  // How often (in ticks) the motion embedding is recomputed; networks without one ignore it.
+  virtual void set_embedding_cadence(int /*ticks*/) {}
+  virtual int embedding_cadence() const { return 0; }
 };
 
 // Loads the network the file describes, or an Error naming file and tensor.

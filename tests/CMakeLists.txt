@@ -40,3 +40,7 @@ target_compile_definitions(model_tests PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_
 add_test(NAME training_smoke
   COMMAND bash ${PROJECT_SOURCE_DIR}/training/smoke_test.sh $<TARGET_FILE:sparsebody>)
 set_tests_properties(training_smoke PROPERTIES TIMEOUT 900)
+
+sparsebody_test(model_no_allocation_test model/no_allocation_test.cpp)
+target_link_libraries(model_no_allocation_test PRIVATE sparsebody_model)
+target_compile_definitions(model_no_allocation_test PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -23,4 +23,20 @@ test -s "$work/train/lstm_loss.csv"
 for m in sparsebody lstm avatarposer; do
   "$cli" model-info --model "$work/weights/$m.safetensors"
 done
+# The C++ evaluation (what users get) must agree with the Python evaluation.
+SPARSEBODY_MODEL_DIR="$work/weights" "$cli" eval --data "$work/data.safetensors" --all --json \
+  --model sparsebody --model lstm --model avatarposer > "$work/cpp.json"
+/usr/bin/python3 -m sparsebody_train.evaluate --data "$work/data.safetensors" --all --json \
+  --model "$work/weights/sparsebody.safetensors" "$work/weights/lstm.safetensors" \
+  "$work/weights/avatarposer.safetensors" > "$work/py.json"
+/usr/bin/python3 - "$work" <<'PY'
+import json, os, sys
+w = sys.argv[1]
+cpp, py = json.load(open(f"{w}/cpp.json")), json.load(open(f"{w}/py.json"))
+for name in ("sparsebody", "lstm", "avatarposer"):
+    a, b = cpp[name], py[os.path.join(w, "weights", name + ".safetensors")]
+    for key in ("mpjpe_cm", "global_mpjpe_cm", "legs_mpjpe_cm", "hand_pe_cm"):
+        assert abs(a[key] - b[key]) <= 0.1, (name, key, a[key], b[key])
+    print(f"eval agreement {name}: C++ MPJPE {a['mpjpe_cm']:.4f} cm, Python {b['mpjpe_cm']:.4f} cm")
+PY
 echo "training smoke test passed"

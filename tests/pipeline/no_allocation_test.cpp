@@ -3,29 +3,10 @@
 // into the 60-frame window) must not move the count.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "../support/counting_allocator.hpp"
 #include "pipeline/aligner.hpp"
 #include "pipeline/feature_window.hpp"
 #include "trajectories.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace sparsebody {
 namespace {
@@ -45,7 +26,7 @@ TEST(PipelineRealTime, NoHeapAllocationPerTick) {
     AlignedFrame frame;
     FeatureFrame features;
     std::size_t ticks = 0;
-    const long before = g_allocations.load();
+    const long before = testing::allocations();
     for (const auto& s : samples) {
       aligner.push(s);
       while (aligner.next_tick(s.t_ns, frame)) {
@@ -54,7 +35,7 @@ TEST(PipelineRealTime, NoHeapAllocationPerTick) {
         ++ticks;
       }
     }
-    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_EQ(testing::allocations() - before, 0);
     EXPECT_GT(ticks, 250u);
   }
 }

@@ -18,7 +18,7 @@ def causal_windows(features, frames, window):
 
 @torch.no_grad()
 def predict_sparsebody(encoder, sequence, features, cadence, window=60):
-    f = np.asarray(features, dtype=np.float32)
+    f = np.array(features, dtype=np.float32)
     frames = np.arange(0, len(f), cadence)
     z = encoder(torch.from_numpy(causal_windows(f, frames, window))).numpy()
     me = np.repeat(z, cadence, axis=0)[: len(f)]
@@ -28,13 +28,13 @@ def predict_sparsebody(encoder, sequence, features, cadence, window=60):
 
 @torch.no_grad()
 def predict_lstm(sequence, features):
-    pred, _ = sequence(torch.from_numpy(np.asarray(features, dtype=np.float32))[None])
+    pred, _ = sequence(torch.from_numpy(np.array(features, dtype=np.float32))[None])
     return pred[0].numpy()
 
 
 @torch.no_grad()
 def predict_avatarposer(model, features, window=40):
-    f = np.asarray(features, dtype=np.float32)
+    f = np.array(features, dtype=np.float32)
     return model(torch.from_numpy(causal_windows(f, np.arange(len(f)), window))).numpy()
 
 

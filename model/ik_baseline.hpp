@@ -1,0 +1,15 @@
+// Baseline (c), not learnt: what users get without a model. The pelvis stands under the
+// headset facing its yaw, the spine is straight, the head takes the headset's rotation,
+// the arms reach the controllers by two-bone IK (elbows bending down), the legs are neutral.
+#pragma once
+
+#include <memory>
+
+#include "core/skeleton.hpp"
+#include "model/networks.hpp"
+
+namespace sparsebody {
+
+std::unique_ptr<PoseNetwork> make_ik_baseline(const Skeleton& skeleton);
+
+}  // namespace sparsebody
