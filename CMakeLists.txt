@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SPARSEBODY_WERROR "Treat warnings in project code as errors" ON)
 option(SPARSEBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPARSEBODY_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SPARSEBODY_SANITIZERS "Build for the sanitizers (skips tests that replace the allocator)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)

@@ -2,7 +2,8 @@ add_executable(sparsebody
   main.cpp command.cpp sim_command.cpp convert_command.cpp demo_command.cpp
   skeletons_command.cpp
   features_command.cpp calibrate_command.cpp dataset_command.cpp
-  model_info_command.cpp eval_command.cpp bench_command.cpp)
+  model_info_command.cpp eval_command.cpp bench_command.cpp
+  replay_command.cpp)
 target_include_directories(sparsebody PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)

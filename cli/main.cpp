@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   sparsebody::cli::register_model_info(app, status);
   sparsebody::cli::register_eval(app, status);
   sparsebody::cli::register_bench(app, status);
+  sparsebody::cli::register_replay(app, status);
   CLI11_PARSE(app, argc, argv);
   return status.code;
 }

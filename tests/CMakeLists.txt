@@ -23,9 +23,12 @@ sparsebody_test(pipeline_tests
   pipeline/calibration_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE sparsebody_pipeline sparsebody_sim)
 
-# Its own binary: it replaces the global operator new to count allocations.
-sparsebody_test(pipeline_no_allocation_test pipeline/no_allocation_test.cpp)
-target_link_libraries(pipeline_no_allocation_test PRIVATE sparsebody_pipeline)
+# Their own binaries: they replace the global operator new to count allocations, which
+# the sanitizers' own allocator forbids, so the sanitizer build leaves them out.
+if(NOT SPARSEBODY_SANITIZERS)
+  sparsebody_test(pipeline_no_allocation_test pipeline/no_allocation_test.cpp)
+  target_link_libraries(pipeline_no_allocation_test PRIVATE sparsebody_pipeline)
+endif()
 
 sparsebody_test(cli_tests cli/cli_test.cpp cli/features_cli_test.cpp sim/source_bvh_fixture.cpp)
 target_link_libraries(cli_tests PRIVATE sparsebody_sim sparsebody_pipeline)
@@ -41,6 +44,8 @@ add_test(NAME training_smoke
   COMMAND bash ${PROJECT_SOURCE_DIR}/training/smoke_test.sh $<TARGET_FILE:sparsebody>)
 set_tests_properties(training_smoke PROPERTIES TIMEOUT 900)
 
-sparsebody_test(model_no_allocation_test model/no_allocation_test.cpp)
-target_link_libraries(model_no_allocation_test PRIVATE sparsebody_model)
-target_compile_definitions(model_no_allocation_test PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(NOT SPARSEBODY_SANITIZERS)
+  sparsebody_test(model_no_allocation_test model/no_allocation_test.cpp)
+  target_link_libraries(model_no_allocation_test PRIVATE sparsebody_model)
+  target_compile_definitions(model_no_allocation_test PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

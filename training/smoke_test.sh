@@ -39,4 +39,9 @@ for name in ("sparsebody", "lstm", "avatarposer"):
         assert abs(a[key] - b[key]) <= 0.1, (name, key, a[key], b[key])
     print(f"eval agreement {name}: C++ MPJPE {a['mpjpe_cm']:.4f} cm, Python {b['mpjpe_cm']:.4f} cm")
 PY
+# Replay writes a BVH that reads back as sparsebody's canonical skeleton; bench runs.
+SPARSEBODY_MODEL_DIR="$work/weights" "$cli" replay --bvh "$work/bvh/take_1.bvh" --out-bvh "$work/replay.bvh"
+"$cli" convert --bvh "$work/replay.bvh" --out "$work/replay_again.bvh" | grep -q "sparsebody skeleton"
+SPARSEBODY_MODEL_DIR="$work/weights" "$cli" bench --frames 300 --json > "$work/bench.json"
+grep -q torch_p50_ms "$work/bench.json"
 echo "training smoke test passed"

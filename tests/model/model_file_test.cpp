@@ -52,7 +52,8 @@ TEST(ModelFile, RefusesTruncatedFiles) {
             std::string::npos);
   EXPECT_NE(error_of({b.begin(), b.begin() + 100}).find("exceeds the file size"),
             std::string::npos);
-  b.resize(b.size() - 10);
+  ASSERT_GT(b.size(), 100u);
+  b.erase(b.end() - 10, b.end());
   EXPECT_NE(error_of(b).find("outside"), std::string::npos);
 }
 

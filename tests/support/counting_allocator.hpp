@@ -13,6 +13,9 @@ inline long allocations() {
 }
 }  // namespace sparsebody::testing
 
+// GCC cannot see that operator new below is malloc, and flags the matching free.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
   ++sparsebody::testing::g_allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;

@@ -30,7 +30,8 @@ DEFAULT_MINUTES = {"prior": 8, "encoder": 8, "embeddings": 0, "sparsebody": 12, 
 BATCH = {"prior": 64, "encoder": 64, "sparsebody": 32, "lstm": 32, "avatarposer": 64}
 LR = {"prior": 1e-3, "encoder": 1e-3, "sparsebody": 2e-3, "lstm": 2e-3, "avatarposer": 1e-3}
 SEQ_LENGTH = 90   # LSTM training windows (3 s at 30 Hz)
-BURN_IN = 15      # frames before the loss applies, as the seed does
+BURN_IN = 15      # frames before the loss applies, as the seed does ...
+STREAM_START_FRACTION = 0.3  # ... except in windows that start where a clip (stream) starts
 
 
 class Run:
@@ -231,7 +232,7 @@ def main(argv=None):
         prior = run.wrap(MotionPrior(arch))
 
         def prior_batch(sampler, n):
-            idx, clips = sampler.sequences(n, arch["window"])
+            idx, clips, _ = sampler.sequences(n, arch["window"])
             m = to_tensor(data.motion(idx)).to(dev)
             rec, _ = prior(m)
             return losses.motion_losses(rec, m, skel(clips))
@@ -279,16 +280,24 @@ def main(argv=None):
         emb = np.load(emb_path, mmap_mode="r") if use_me else None
         model = run.wrap(SequenceModel(arch, use_embedding=use_me))
 
-        def seq_losses(idx, clips, model=model, emb=emb):
+        def seq_losses(idx, clips, at_start, model=model, emb=emb):
             x = to_tensor(data.features[idx]).to(dev)
             me = to_tensor(emb[idx]).to(dev) if emb is not None else None
             pred, _ = model(x, me)
             true = to_tensor(data.rot6d[idx]).to(dev)
-            return losses.sequence_losses(pred[:, BURN_IN:], true[:, BURN_IN:], skel(clips),
-                                          velocity_weight)
-        vb = fixed("seq", lambda: val.sequences(128, SEQ_LENGTH))
+            # Windows that start where a stream starts are scored from their first tick (the
+            # runtime's LSTM starts from zero there too); the others after a burn-in.
+            total, parts = losses.sequence_losses(pred[:, BURN_IN:], true[:, BURN_IN:], skel(clips),
+                                                  velocity_weight)
+            s = torch.from_numpy(at_start).to(dev)
+            if bool(s.any()):
+                head, head_parts = losses.sequence_losses(pred[s, :BURN_IN], true[s, :BURN_IN],
+                                                          skel(clips[at_start]), velocity_weight)
+                total = total + head * float(s.float().mean()) * BURN_IN / SEQ_LENGTH
+            return total, parts
+        vb = fixed("seq", lambda: val.sequences(128, SEQ_LENGTH, STREAM_START_FRACTION))
         Stage(run, name, args.out, model, minutes[name], args.resume).train(
-            lambda f=seq_losses: f(*train.sequences(BATCH[name], SEQ_LENGTH)),
+            lambda f=seq_losses: f(*train.sequences(BATCH[name], SEQ_LENGTH, STREAM_START_FRACTION)),
             lambda f=seq_losses: f(*vb))
 
     if "avatarposer" in stages:
