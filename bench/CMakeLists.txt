@@ -8,3 +8,9 @@ add_executable(pipeline_bench pipeline_bench.cpp)
 target_include_directories(pipeline_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(pipeline_bench PRIVATE sparsebody_pipeline sparsebody_sim
   benchmark::benchmark_main sparsebody_warnings)
+
+add_executable(model_bench model_bench.cpp)
+target_include_directories(model_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(model_bench PRIVATE sparsebody_model sparsebody_sim benchmark::benchmark_main
+  sparsebody_warnings)
+target_compile_definitions(model_bench PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

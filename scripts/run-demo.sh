@@ -6,4 +6,8 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release -j"$(nproc)"
-./build/release/cli/sparsebody demo --out-dir build/demo "$@"
+./build/release/cli/sparsebody demo --out-dir build/demo
+# ... and the whole offline path on it: simulated devices, pipeline, the default model.
+./build/release/cli/sparsebody replay --bvh build/demo/walk_and_reach.bvh \
+  --out-bvh build/demo/walk_and_reach_estimated.bvh
+./build/release/cli/sparsebody eval --data build/demo/walk_and_reach.bvh
