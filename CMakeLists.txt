@@ -19,6 +19,8 @@ add_library(sparsebody_warnings INTERFACE)
 target_compile_options(sparsebody_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Wdouble-promotion
+  # GCC 12 at -O3 reports impossible overlaps inside std::string (GCC bug 105329).
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${SPARSEBODY_WERROR}>:-Werror>)
 
 # Math is built optimised even in Debug: Eigen at -O0 makes the tests crawl.
