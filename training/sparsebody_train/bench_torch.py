@@ -11,9 +11,8 @@ import time
 import numpy as np
 import torch
 
-from . import safetensors_io
+from .export import load_weight_file
 from .inference import causal_windows
-from .models import AvatarPoser, SequenceModel, SparseEncoder
 
 
 def main(argv=None):
@@ -24,22 +23,15 @@ def main(argv=None):
     p.add_argument("--threads", type=int, default=1)
     args = p.parse_args(argv)
     torch.set_num_threads(args.threads)
-    t, meta = safetensors_io.read(args.model, mmap=False)
-    arch = json.loads(meta["architecture"])
-    kind = meta["model"]
-
-    def part(prefix, module):
-        module.load_state_dict({k[len(prefix) + 1:]: torch.from_numpy(np.array(v)) for k, v in t.items()
-                                if k.startswith(prefix + ".")})
-        return module.eval()
+    kind, arch, parts = load_weight_file(args.model)
     rng = np.random.default_rng(1)
     feats = (rng.standard_normal((args.frames, 54)) * 0.3).astype(np.float32)
     cadence = args.cadence or arch["me_cadence"]
     times = []
     with torch.no_grad():
         if kind in ("sparsebody", "lstm"):
-            enc = part("encoder", SparseEncoder(arch)) if kind == "sparsebody" else None
-            seq = part("sequence", SequenceModel(arch, kind == "sparsebody"))
+            enc = parts.get("encoder")
+            seq = parts["sequence"]
             state, me = None, None
             for i in range(args.frames):
                 t0 = time.perf_counter()
@@ -49,7 +41,7 @@ def main(argv=None):
                 out, state = seq(x, me, state)
                 times.append(time.perf_counter() - t0)
         else:
-            ap = part("avatarposer", AvatarPoser(arch))
+            ap = parts["avatarposer"]
             for i in range(args.frames):
                 t0 = time.perf_counter()
                 ap(torch.from_numpy(causal_windows(feats, [i], arch["ap_window"])))

@@ -10,30 +10,15 @@ import json
 import numpy as np
 import torch
 
-from . import safetensors_io
 from .data import Dataset
+from .export import load_weight_file, predict
 from .geometry import LEGS, HANDS, geodesic_deg, rot6d_to_matrix
-from .inference import body_from_6d, predict_avatarposer, predict_lstm, predict_sparsebody
-from .models import AvatarPoser, SequenceModel, SparseEncoder
+from .inference import body_from_6d
 
 
 def load_weights(path):
-    t, meta = safetensors_io.read(path, mmap=False)
-    arch = json.loads(meta["architecture"])
-    kind = meta["model"]
-
-    def part(prefix, module):
-        module.load_state_dict({k[len(prefix) + 1:]: torch.from_numpy(np.array(v)) for k, v in t.items()
-                                if k.startswith(prefix + ".")})
-        return module.eval()
-    if kind == "sparsebody":
-        enc, seq = part("encoder", SparseEncoder(arch)), part("sequence", SequenceModel(arch, True))
-        return lambda f: predict_sparsebody(enc, seq, f, arch["me_cadence"], arch["window"])
-    if kind == "lstm":
-        seq = part("sequence", SequenceModel(arch, False))
-        return lambda f: predict_lstm(seq, f)
-    ap = part("avatarposer", AvatarPoser(arch))
-    return lambda f: predict_avatarposer(ap, f, arch["ap_window"])
+    kind, arch, parts = load_weight_file(path)
+    return lambda f: predict(kind, parts, arch, f)
 
 
 def evaluate(data, predict, clips):

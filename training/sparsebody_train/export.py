@@ -44,6 +44,19 @@ def metadata(kind, arch, rate, data_hash, description):
             "exported": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")}
 
 
+def load_weight_file(path):
+    """(kind, architecture, {prefix: module in eval mode}) from an exported weight file."""
+    t, meta = safetensors_io.read(path, mmap=False)
+    arch = json.loads(meta["architecture"])
+    kind = meta["model"]
+    parts = build(kind, arch)
+    for prefix, module in parts.items():
+        module.load_state_dict({k[len(prefix) + 1:]: torch.from_numpy(np.array(v)) for k, v in t.items()
+                                if k.startswith(prefix + ".")})
+        module.eval()
+    return kind, arch, parts
+
+
 def predict(kind, parts, arch, features):
     for m in parts.values():
         m.eval()
