@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Sets everything up and runs the main job on the embedded defaults: for now, the
-# simulated-devices demo on a procedural walk-and-reach (no data from ../shared needed).
+# Sets everything up and runs the main job on the embedded defaults: the simulated-devices
+# demo on a procedural walk-and-reach (no data from ../shared needed), then its replay
+# through the pipeline and the default model, and its evaluation.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
