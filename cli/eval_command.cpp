@@ -43,7 +43,8 @@ std::string row(const std::string& name, const Metrics& m) {
 int run_eval(const EvalOptions& o) {
   std::vector<std::string> skipped;
   Result<std::vector<EvalClip>> clips = Error{""};
-  if (o.data.size() > 12 && o.data.substr(o.data.size() - 12) == ".safetensors") {
+  const bool dataset = o.data.size() > 12 && o.data.substr(o.data.size() - 12) == ".safetensors";
+  if (dataset) {
     clips = clips_from_dataset(o.data, o.all);
   } else {
     auto files = find_bvh_files(o.data);
@@ -56,8 +57,7 @@ int run_eval(const EvalOptions& o) {
   for (const std::string& m : o.models) {
     auto est = load_estimator(m, Skeleton::standard());
     if (!est) return fail("eval", est.error());
-    if (est.value().file() && std::abs(est.value().file()->rate_hz - o.rate) > 1e-6 &&
-        o.data.find(".safetensors") == std::string::npos)
+    if (!dataset && est.value().file() && std::abs(est.value().file()->rate_hz - o.rate) > 1e-6)
       return fail("eval", Error{m + " runs at " + std::to_string(est.value().file()->rate_hz) +
                                 " Hz; pass --rate to match"});
     results.push_back(evaluate(est.value(), m, clips.value(), o.rate));

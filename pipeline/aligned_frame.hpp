@@ -20,15 +20,13 @@ struct AlignedFrame {
   std::array<Pose, kDeviceCount> poses;
   std::array<DeviceState, kDeviceCount> state{};
 
-  bool device_valid(DeviceRole r) const { return state[index_of(r)] != DeviceState::lost; }
+  // Qualified: the member `index` hides the free function.
+  bool device_valid(DeviceRole r) const { return state[sparsebody::index(r)] != DeviceState::lost; }
   bool valid() const {
     for (auto s : state)
       if (s == DeviceState::lost) return false;
     return true;
   }
-
- private:
-  static constexpr std::size_t index_of(DeviceRole r) { return static_cast<std::size_t>(r); }
 };
 
 }  // namespace sparsebody
