@@ -7,6 +7,7 @@
 
 #include "../sim/source_bvh_fixture.hpp"
 #include "run_cli.hpp"
+#include "../support/temp_dir.hpp"
 #include "sim/demo_motion.hpp"
 #include "sim/device_log.hpp"
 
@@ -22,19 +23,12 @@ CliRun run(const std::string& args) {
 
 class CliTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sparsebody_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return temp_.file(name); }
   std::string write(const std::string& name, const std::string& text) const {
     std::ofstream(path(name), std::ios::binary) << text;
     return path(name);
   }
-  fs::path dir_;
+  testing::TempDir temp_;
 };
 
 TEST_F(CliTest, HelpForEveryCommand) {

@@ -9,6 +9,7 @@
 
 #include "core/rotation.hpp"
 #include "run_cli.hpp"
+#include "../support/temp_dir.hpp"
 #include "sim/demo_motion.hpp"
 #include "sim/device_log.hpp"
 #include "sim/device_simulator.hpp"
@@ -79,8 +80,8 @@ std::vector<std::array<double, 54>> reference_features(const std::vector<DeviceS
 }
 
 TEST(FeaturesCli, MatchesTheReferenceOnUnseenLogs) {
-  const fs::path dir = fs::temp_directory_path() / "sparsebody_features_cli";
-  fs::create_directories(dir);
+  const testing::TempDir temp;
+  const fs::path& dir = temp.path();
   int case_no = 0;
   for (const auto& [seed, rate] : {std::pair{1234u, 60.0}, std::pair{98765u, 30.0}}) {
     SimulatorSettings s = default_simulator_settings();
@@ -114,12 +115,11 @@ TEST(FeaturesCli, MatchesTheReferenceOnUnseenLogs) {
     }
     EXPECT_EQ(row, ref.size());
   }
-  fs::remove_all(dir);
 }
 
 TEST(FeaturesCli, BadLogsFailClearly) {
-  const fs::path dir = fs::temp_directory_path() / "sparsebody_features_bad";
-  fs::create_directories(dir);
+  const testing::TempDir temp;
+  const fs::path& dir = temp.path();
   const std::string bad = (dir / "bad.csv").string();
   std::ofstream(bad) << "t_ns,device,px,py,pz,qw,qx,qy,qz\n1,head,0,1,0,1,0,0,0\n2,head,0,1,0\n";
   std::string out;
@@ -131,12 +131,11 @@ TEST(FeaturesCli, BadLogsFailClearly) {
   EXPECT_NE(run("features --log " + one, out), 0);
   EXPECT_NE(out.find("all three"), std::string::npos) << out;
   EXPECT_NE(run("features --log " + one + " --format npy", out), 0);
-  fs::remove_all(dir);
 }
 
 TEST(CalibrateCli, WritesACalibrationFile) {
-  const fs::path dir = fs::temp_directory_path() / "sparsebody_calibrate_cli";
-  fs::create_directories(dir);
+  const testing::TempDir temp;
+  const fs::path& dir = temp.path();
   const std::string log = (dir / "log.csv").string();
   ASSERT_TRUE(write_device_log(
                   log, simulate_devices(make_demo_motion(4.0, 30.0), default_simulator_settings()))
@@ -145,7 +144,6 @@ TEST(CalibrateCli, WritesACalibrationFile) {
   ASSERT_EQ(run("calibrate --log " + log + " --out " + (dir / "c.toml").string(), out), 0) << out;
   EXPECT_NE(out.find("standing headset height"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "c.toml"));
-  fs::remove_all(dir);
 }
 
 }  // namespace

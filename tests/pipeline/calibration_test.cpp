@@ -8,6 +8,7 @@
 #include "core/rotation.hpp"
 #include "pipeline/offline.hpp"
 #include "sim/device_simulator.hpp"
+#include "../support/temp_dir.hpp"
 
 namespace sparsebody {
 namespace {
@@ -77,9 +78,8 @@ TEST(Calibration, TooLittleDataIsAnError) {
 
 class CalibrationFile : public ::testing::Test {
  protected:
-  std::string path =
-      (std::filesystem::temp_directory_path() / "sparsebody_calibration.toml").string();
-  void TearDown() override { std::filesystem::remove(path); }
+  testing::TempDir temp;
+  std::string path = temp.file("calibration.toml");
   void write(const std::string& text) { std::ofstream(path) << text; }
 };
 

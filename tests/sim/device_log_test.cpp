@@ -7,17 +7,17 @@
 
 #include "sim/demo_motion.hpp"
 #include "sim/device_simulator.hpp"
+#include "../support/temp_dir.hpp"
 
 namespace sparsebody {
 namespace {
 
 TEST(DeviceLog, RoundTripIsBitExact) {
   const auto samples = simulate_devices(make_demo_motion(2.0, 60.0), default_simulator_settings());
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "sparsebody_log_test.csv").string();
+  const testing::TempDir temp;
+  const std::string path = temp.file("log.csv");
   ASSERT_TRUE(write_device_log(path, samples).ok());
   auto back = read_device_log(path);
-  std::remove(path.c_str());
   ASSERT_TRUE(back.ok()) << back.error().message;
   ASSERT_EQ(back.value().size(), samples.size());
   for (std::size_t k = 0; k < samples.size(); ++k) {
