@@ -87,7 +87,9 @@ int run_bench(const BenchOptions& o) {
       if (t.is_object()) {
         r["torch_p50_ms"] = t["p50_ms"];
         r["torch_p99_ms"] = t["p99_ms"];
+        r["torch_mean_ms"] = t["mean_ms"];
         r["speedup_p50"] = t["p50_ms"].get<double>() / l.p50_ms;
+        r["speedup_p99"] = t["p99_ms"].get<double>() / l.p99_ms;
         r["speedup_mean"] = t["mean_ms"].get<double>() / l.mean_ms;
       } else {
         r["torch"] = "unavailable (/usr/bin/python3 with torch not found)";
@@ -106,9 +108,11 @@ int run_bench(const BenchOptions& o) {
                              r["cpp_p50_ms"].get<double>(), r["cpp_p99_ms"].get<double>());
     if (r.contains("torch_p50_ms"))
       std::cout << fmt::format(
-          "; PyTorch eager p50 {:.4f} ms, p99 {:.4f} ms; {:.1f}x faster (p50), {:.1f}x (mean)",
+          "; PyTorch eager p50 {:.4f} ms, p99 {:.4f} ms; {:.1f}x faster (p50), {:.1f}x (p99), "
+          "{:.1f}x (mean)",
           r["torch_p50_ms"].get<double>(), r["torch_p99_ms"].get<double>(),
-          r["speedup_p50"].get<double>(), r["speedup_mean"].get<double>());
+          r["speedup_p50"].get<double>(), r["speedup_p99"].get<double>(),
+          r["speedup_mean"].get<double>());
     std::cout << "\n";
   }
   return 0;

@@ -9,6 +9,12 @@ int fail(std::string_view command, const Error& error) {
   return 1;
 }
 
+Result<LengthUnit> parse_unit_option(std::string_view option, const std::string& value) {
+  const auto u = unit_from_name(value);
+  if (!u) return Error{std::string(option) + " '" + value + "' is not one of m, cm, mm, in, cmu"};
+  return *u;
+}
+
 void BvhInputOptions::add_to(CLI::App& cmd) {
   cmd.add_option("--units", units,
                  "Length unit of the BVH file: m, cm, mm, in, or cmu (CMU's inches/0.45); "
@@ -21,9 +27,9 @@ void BvhInputOptions::add_to(CLI::App& cmd) {
 Result<MotionLoadOptions> BvhInputOptions::to_load_options() const {
   MotionLoadOptions o;
   if (!units.empty()) {
-    const auto u = unit_from_name(units);
-    if (!u) return Error{"--units '" + units + "' is not one of m, cm, mm, in, cmu"};
-    o.retarget.unit = *u;
+    const auto u = parse_unit_option("--units", units);
+    if (!u) return u.error();
+    o.retarget.unit = u.value();
   }
   if (!scheme.empty()) o.retarget.scheme = scheme;
   return o;

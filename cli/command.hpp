@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "core/result.hpp"
+#include "sim/length_units.hpp"
 #include "sim/motion_loader.hpp"
 
 namespace sparsebody::cli {
@@ -27,6 +28,9 @@ void register_replay(CLI::App& app, ExitStatus& status);
 
 // Prints "sparsebody <command>: error: <message>" to stderr and returns 1.
 int fail(std::string_view command, const Error& error);
+
+// The unit an option names (m, cm, mm, in, cmu), or an Error naming the option.
+Result<LengthUnit> parse_unit_option(std::string_view option, const std::string& value);
 
 // --units / --scheme, shared by every command that reads BVH.
 struct BvhInputOptions {

@@ -18,14 +18,12 @@ struct ConvertOptions {
 int run_convert(const ConvertOptions& o) {
   auto load = o.input.to_load_options();
   if (!load) return fail("convert", load.error());
-  const auto out_unit = unit_from_name(o.out_units);
-  if (!out_unit)
-    return fail("convert",
-                Error{"--out-units '" + o.out_units + "' is not one of m, cm, mm, in, cmu"});
+  const auto out_unit = parse_unit_option("--out-units", o.out_units);
+  if (!out_unit) return fail("convert", out_unit.error());
   if (o.rate > 0.0) load.value().rate_hz = o.rate;
   auto loaded = load_canonical_motion(o.bvh, load.value());
   if (!loaded) return fail("convert", loaded.error());
-  const Status written = write_bvh_file(o.out, loaded.value().motion, *out_unit);
+  const Status written = write_bvh_file(o.out, loaded.value().motion, out_unit.value());
   if (!written) return fail("convert", written.error());
   const RetargetReport& r = loaded.value().report;
   std::cout << "sparsebody convert: " << o.bvh << " (" << r.scheme << " skeleton, "

@@ -12,6 +12,7 @@ struct DatasetCliOptions {
   std::string out;
   DatasetOptions options;
   bool no_yaw = false;
+  std::string velocity_from = "world";
 };
 
 int run_dataset(const DatasetCliOptions& o) {
@@ -19,6 +20,11 @@ int run_dataset(const DatasetCliOptions& o) {
   if (!files) return fail("dataset", files.error());
   DatasetOptions options = o.options;
   options.random_yaw = !o.no_yaw;
+  const auto velocity = parse_velocity_source(o.velocity_from);
+  if (!velocity)
+    return fail("dataset", Error{"--velocity-from '" + o.velocity_from +
+                                 "' is not one of world, normalised"});
+  options.velocity = *velocity;
   auto summary = export_dataset(files.value(), o.out, options);
   if (!summary) return fail("dataset", summary.error());
   const DatasetSummary& s = summary.value();
@@ -54,6 +60,10 @@ void register_dataset(CLI::App& app, ExitStatus& status) {
       ->capture_default_str();
   cmd->add_option("--seed", o->options.seed, "Seed for noise and yaw")->capture_default_str();
   cmd->add_flag("--no-yaw", o->no_yaw, "Keep each take's own heading");
+  cmd->add_option("--velocity-from", o->velocity_from,
+                  "Positions the velocity features come from: world (the runtime's) or "
+                  "normalised (the model card's ablation)")
+      ->capture_default_str();
   cmd->callback([o, &status] { status.code = run_dataset(*o); });
 }
 

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,7 @@ struct EvalOptions {
   bool all = false;
   std::uint64_t seed = 1;
   double rate = 30.0;
+  std::vector<int> cadences;  // empty: each file's me_cadence
 };
 
 nlohmann::json to_json(const Metrics& m) {
@@ -40,19 +42,49 @@ std::string row(const std::string& name, const Metrics& m) {
       m.jitter, m.mpjre_deg);
 }
 
-int run_eval(const EvalOptions& o) {
-  std::vector<std::string> skipped;
-  Result<std::vector<EvalClip>> clips = Error{""};
-  const bool dataset = o.data.size() > 12 && o.data.substr(o.data.size() - 12) == ".safetensors";
-  if (dataset) {
-    clips = clips_from_dataset(o.data, o.all);
-  } else {
-    auto files = find_bvh_files(o.data);
-    if (!files) return fail("eval", files.error());
-    clips = clips_from_bvh(files.value(), o.rate, o.seed, skipped);
+// The clips to score, per velocity source of the features: a dataset file has one; BVH
+// input is simulated once for each source the models ask for.
+class ClipSource {
+ public:
+  explicit ClipSource(const EvalOptions& o) : o_(o) {
+    dataset_ = o.data.size() > 12 && o.data.substr(o.data.size() - 12) == ".safetensors";
   }
-  if (!clips) return fail("eval", clips.error());
-  for (const auto& s : skipped) std::cerr << "sparsebody eval: warning: skipped " << s << "\n";
+  bool dataset() const { return dataset_; }
+  Result<const std::vector<EvalClip>*> get(VelocitySource velocity) {
+    if (auto it = cache_.find(velocity); it != cache_.end()) return &it->second;
+    if (dataset_) {
+      if (!cache_.empty()) return wrong_features(velocity);
+      auto clips = clips_from_dataset(o_.data, o_.all);
+      if (!clips) return clips.error();
+      if (!clips.value().empty() && clips.value().front().velocity_source != velocity)
+        return wrong_features(velocity);
+      return &cache_.emplace(velocity, std::move(clips.value())).first->second;
+    }
+    auto files = find_bvh_files(o_.data);
+    if (!files) return files.error();
+    std::vector<std::string> skipped;
+    auto clips = clips_from_bvh(files.value(), o_.rate, o_.seed, skipped, velocity);
+    if (!clips) return clips.error();
+    for (const auto& s : skipped) std::cerr << "sparsebody eval: warning: skipped " << s << "\n";
+    return &cache_.emplace(velocity, std::move(clips.value())).first->second;
+  }
+
+ private:
+  Error wrong_features(VelocitySource velocity) const {
+    return Error{o_.data + ": its features do not have the velocities from " +
+                 std::string(to_string(velocity)) +
+                 " positions that the model was trained on; export a dataset with "
+                 "'sparsebody dataset --velocity-from " +
+                 std::string(to_string(velocity)) + "'"};
+  }
+  const EvalOptions& o_;
+  bool dataset_ = false;
+  std::map<VelocitySource, std::vector<EvalClip>> cache_;
+};
+
+int run_eval(const EvalOptions& o) {
+  ClipSource source(o);
+  const bool dataset = source.dataset();
   std::vector<EvalResult> results;
   for (const std::string& m : o.models) {
     auto est = load_estimator(m, Skeleton::standard());
@@ -60,7 +92,19 @@ int run_eval(const EvalOptions& o) {
     if (!dataset && est.value().file() && std::abs(est.value().file()->rate_hz - o.rate) > 1e-6)
       return fail("eval", Error{m + " runs at " + std::to_string(est.value().file()->rate_hz) +
                                 " Hz; pass --rate to match"});
-    results.push_back(evaluate(est.value(), m, clips.value(), o.rate));
+    auto clips = source.get(est.value().file() ? est.value().file()->velocity_source
+                                               : VelocitySource::world);
+    if (!clips) return fail("eval", clips.error());
+    const std::vector<EvalClip>& clip_list = *clips.value();
+    if (o.cadences.empty() || est.value().embedding_cadence() == 0) {
+      results.push_back(evaluate(est.value(), m, clip_list, o.rate));
+      continue;
+    }
+    for (const int k : o.cadences) {  // what each embedding cadence costs in accuracy
+      est.value().set_embedding_cadence(k);
+      results.push_back(
+          evaluate(est.value(), fmt::format("{} (cadence {})", m, k), clip_list, o.rate));
+    }
   }
   if (o.json) {
     nlohmann::json out = nlohmann::json::object();
@@ -97,6 +141,11 @@ void register_eval(CLI::App& app, ExitStatus& status) {
   cmd->add_option("--model", o->models,
                   "Model names (sparsebody, lstm, avatarposer, ik) or weight files")
       ->capture_default_str();
+  cmd->add_option("--cadence", o->cadences,
+                  "Embedding cadences (ticks) to score models with a motion embedding at; one "
+                  "row each, named 'MODEL (cadence N)'. Default: the file's")
+      ->check(CLI::Range(1, 1000))
+      ->delimiter(',');
   cmd->add_flag("--json", o->json, "Print one JSON object keyed by model");
   cmd->add_flag("--all", o->all, "With a dataset file: every clip, not just validation");
   cmd->add_option("--seed", o->seed, "Simulator seed for BVH input")->capture_default_str();

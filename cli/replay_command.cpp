@@ -23,11 +23,14 @@ struct ReplayOptions {
 
 int run_replay(const ReplayOptions& o) {
   if (o.bvh.empty() == o.log.empty()) return fail("replay", Error{"give exactly one of --bvh or --log"});
-  const auto unit = unit_from_name(o.out_units);
-  if (!unit) return fail("replay", Error{"--out-units '" + o.out_units + "' is not one of m, cm, mm, in, cmu"});
+  const auto unit = parse_unit_option("--out-units", o.out_units);
+  if (!unit) return fail("replay", unit.error());
   auto est = load_estimator(o.model, Skeleton::standard());
   if (!est) return fail("replay", est.error());
   const double rate = est.value().file() ? est.value().file()->rate_hz : 30.0;
+  // The features the model was trained on (an ablation model may want normalised velocities).
+  const VelocitySource velocity =
+      est.value().file() ? est.value().file()->velocity_source : VelocitySource::world;
   AlignerConfig align;
   align.rate_hz = rate;
 
@@ -42,7 +45,7 @@ int run_replay(const ReplayOptions& o) {
     if (!motion) return fail("replay", motion.error());
     SimulatorSettings sim = default_simulator_settings();
     sim.seed = o.seed;
-    SimulatedTake take = simulate_take(motion.value().motion, sim, align);
+    SimulatedTake take = simulate_take(motion.value().motion, sim, align, velocity);
     frames = std::move(take.frames);
     features = std::move(take.features);
     skeleton = motion.value().motion.skeleton;  // the subject's proportions
@@ -52,7 +55,7 @@ int run_replay(const ReplayOptions& o) {
     if (!samples) return fail("replay", samples.error());
     OfflineAlignment a = align_offline(samples.value(), align);
     frames = std::move(a.frames);
-    features = compute_features(frames);
+    features = compute_features(frames, velocity);
     CalibrationEstimator cal;
     for (const auto& f : frames) cal.add(f);
     auto c = cal.result();
@@ -77,7 +80,7 @@ int run_replay(const ReplayOptions& o) {
     f.local_rotations = pose.local_rotations;
     out.frames.push_back(f);
   }
-  const Status st = write_bvh_file(o.out_bvh, out, *unit);
+  const Status st = write_bvh_file(o.out_bvh, out, unit.value());
   if (!st) return fail("replay", st.error());
   std::cout << "sparsebody replay: " << (o.bvh.empty() ? o.log : o.bvh) << " -> " << o.out_bvh << ": "
             << out.frames.size() << " frames at " << rate << " fps by " << o.model << ", skeleton from "

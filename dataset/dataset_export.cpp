@@ -100,7 +100,7 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
       const Motion m = turned(motion, yaw);
       SimulatorSettings sim = default_simulator_settings();
       sim.seed = options.seed * 1000003ULL + take * 131ULL + static_cast<std::uint64_t>(a);
-      const SimulatedTake st = simulate_take(m, sim, align);
+      const SimulatedTake st = simulate_take(m, sim, align, options.velocity);
       if (st.frames.empty()) continue;
       const auto clip = static_cast<std::int32_t>(clip_start.size());
       clip_start.push_back(static_cast<std::int32_t>(frame_clip.size()));
@@ -157,6 +157,7 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
   w.set_metadata("format", "sparsebody-dataset");
   w.set_metadata("format_version", "1");
   w.set_metadata("feature_version", std::to_string(kFeatureVersion));
+  w.set_metadata("velocity_source", std::string(to_string(options.velocity)));
   w.set_metadata("rate_hz", std::to_string(options.rate_hz));
   w.set_metadata("augmentations", std::to_string(options.augmentations));
   w.set_metadata("validation_fraction", std::to_string(options.validation_fraction));

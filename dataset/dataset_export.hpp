@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/result.hpp"
+#include "pipeline/features.hpp"
 
 namespace sparsebody {
 
@@ -18,6 +19,7 @@ struct DatasetOptions {
   bool random_yaw = true;  // turn each run by a random yaw about +Y
   double validation_fraction = 0.1;
   std::uint64_t seed = 1;
+  VelocitySource velocity = VelocitySource::world;  // normalised: the model card's ablation
 };
 
 struct DatasetSummary {

@@ -5,12 +5,12 @@
 namespace sparsebody {
 
 SimulatedTake simulate_take(const Motion& motion, const SimulatorSettings& sim,
-                            const AlignerConfig& align) {
+                            const AlignerConfig& align, VelocitySource velocity) {
   SimulatedTake take;
   OfflineAlignment aligned = align_offline(simulate_devices(motion, sim), align);
   take.frames = std::move(aligned.frames);
   take.stats = aligned.stats;
-  take.features = compute_features(take.frames);
+  take.features = compute_features(take.frames, velocity);
   take.truth.reserve(take.frames.size());
   take.truth_world.reserve(take.frames.size());
   for (const AlignedFrame& f : take.frames) {

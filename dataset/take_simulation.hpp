@@ -20,6 +20,7 @@ struct SimulatedTake {
 };
 
 SimulatedTake simulate_take(const Motion& motion, const SimulatorSettings& sim,
-                            const AlignerConfig& align);
+                            const AlignerConfig& align,
+                            VelocitySource velocity = VelocitySource::world);
 
 }  // namespace sparsebody

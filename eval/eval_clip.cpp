@@ -41,11 +41,18 @@ Result<std::vector<EvalClip>> clips_from_dataset(const std::string& path, bool a
   if (!feats || !rot || !joints || !head || !start || !len || !split || !skel)
     return Error{path + ": a dataset tensor is missing; re-export it"};
   const nlohmann::json names = nlohmann::json::parse(f.metadata().at("clips"), nullptr, false);
+  VelocitySource velocity = VelocitySource::world;
+  if (const auto v = f.metadata().find("velocity_source"); v != f.metadata().end()) {
+    const auto parsed = parse_velocity_source(v->second);
+    if (!parsed) return Error{path + ": metadata velocity_source '" + v->second + "' is unknown"};
+    velocity = *parsed;
+  }
   const auto n_frames = static_cast<std::size_t>(feats->shape[0]);
   std::vector<EvalClip> out;
   for (std::int64_t c = 0; c < start->shape[0]; ++c) {
     if (!all && split->as_i32()[static_cast<std::size_t>(c)] != 1) continue;
     EvalClip clip;
+    clip.velocity_source = velocity;
     clip.name = names.is_array() && c < static_cast<std::int64_t>(names.size())
                     ? names[static_cast<std::size_t>(c)].value("name", "clip")
                     : "clip" + std::to_string(c);
@@ -86,8 +93,8 @@ Result<std::vector<EvalClip>> clips_from_dataset(const std::string& path, bool a
 }
 
 Result<std::vector<EvalClip>> clips_from_bvh(const std::vector<std::string>& files, double rate_hz,
-                                             std::uint64_t seed,
-                                             std::vector<std::string>& skipped) {
+                                             std::uint64_t seed, std::vector<std::string>& skipped,
+                                             VelocitySource velocity) {
   std::vector<EvalClip> out;
   AlignerConfig align;
   align.rate_hz = rate_hz;
@@ -99,12 +106,13 @@ Result<std::vector<EvalClip>> clips_from_bvh(const std::vector<std::string>& fil
     }
     SimulatorSettings sim = default_simulator_settings();
     sim.seed = seed * 7919ULL + i;
-    const SimulatedTake st = simulate_take(loaded.value().motion, sim, align);
+    const SimulatedTake st = simulate_take(loaded.value().motion, sim, align, velocity);
     if (st.frames.empty()) {
       skipped.push_back(files[i] + ": too short to give a single tick");
       continue;
     }
     EvalClip clip;
+    clip.velocity_source = velocity;
     clip.name = std::filesystem::path(files[i]).stem().string();
     clip.motion = motion_label(clip.name);
     clip.skeleton = loaded.value().motion.skeleton;

@@ -13,6 +13,7 @@ namespace sparsebody {
 
 struct EvalClip {
   std::string name;
+  VelocitySource velocity_source = VelocitySource::world;  // of `features`
   std::string motion;  // label for the per-motion breakdown
   Skeleton skeleton;
   std::vector<FeatureFrame> features;
@@ -30,6 +31,7 @@ Result<std::vector<EvalClip>> clips_from_dataset(const std::string& path, bool a
 
 // BVH takes through the simulated devices (default noise, one seed per take, no yaw).
 Result<std::vector<EvalClip>> clips_from_bvh(const std::vector<std::string>& files, double rate_hz,
-                                             std::uint64_t seed, std::vector<std::string>& skipped);
+                                             std::uint64_t seed, std::vector<std::string>& skipped,
+                                             VelocitySource velocity = VelocitySource::world);
 
 }  // namespace sparsebody

@@ -122,10 +122,13 @@ Status EncoderLayer::load(const ModelFile& f, const std::string& prefix, int d, 
   return Ok{};
 }
 
-void EncoderLayer::forward(MatrixRM& x) {
+void EncoderLayer::forward_attention(MatrixRM& x) {
   attention_.forward(x, attended_);
   x += attended_;
   norm1_.forward_rows(x);
+}
+
+void EncoderLayer::forward_feed_forward(MatrixRM& x) {
   linear1_.forward_rows(x, hidden_);
   activate(hidden_, act_);
   linear2_.forward_rows(hidden_, ffout_);

@@ -66,7 +66,13 @@ class EncoderLayer {
  public:
   Status load(const ModelFile& f, const std::string& prefix, int d, int heads, int ff, int tokens,
               Activation act);
-  void forward(MatrixRM& x);
+  void forward(MatrixRM& x) {
+    forward_attention(x);
+    forward_feed_forward(x);
+  }
+  // The two halves, so a caller can spread one layer over two ticks.
+  void forward_attention(MatrixRM& x);
+  void forward_feed_forward(MatrixRM& x);
 
  private:
   SelfAttention attention_;

@@ -50,6 +50,11 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
   }
   if (!(m.rate_hz > 0.0 && m.rate_hz < 1000.0)) return bad("rate_hz", "must be a positive rate");
   if (const std::string* h = get("data_hash")) m.data_hash = *h;
+  if (const std::string* v = get("velocity_source")) {
+    const auto source = parse_velocity_source(*v);
+    if (!source) return bad("velocity_source", "'" + *v + "' is not world or normalised");
+    m.velocity_source = *source;
+  }
 
   const std::string* arch = get("architecture");
   if (!arch) return bad("architecture", "is missing");

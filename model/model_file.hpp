@@ -7,6 +7,7 @@
 
 #include "core/result.hpp"
 #include "core/safetensors.hpp"
+#include "pipeline/features.hpp"
 
 namespace sparsebody {
 
@@ -24,6 +25,9 @@ struct ModelFile {
   Architecture arch;
   double rate_hz = 30.0;
   std::string data_hash;
+  // Which velocity features it was trained on (metadata "velocity_source"; absent: world).
+  // Only world models run on the live pipeline; normalised ones are the model card's ablation.
+  VelocitySource velocity_source = VelocitySource::world;
   SafetensorsFile weights;
 
   // The float tensor `name` with exactly `shape`, or an Error naming file and tensor.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/embedding_schedule.hpp"
+
 namespace sparsebody {
 
 void window_rows(const ModelWindow& window, int count, nn::MatrixRM& rows) {
@@ -45,11 +47,28 @@ Status WindowEncoder::load(const ModelFile& f, const std::string& prefix, int in
 }
 
 const nn::Vector& WindowEncoder::forward(const nn::MatrixRM& frames) {
-  input_.forward_rows(frames, projected_);
-  tokens_.row(0) = query_.transpose();
-  tokens_.bottomRows(projected_.rows()) = projected_;
-  tokens_ += positions_;
-  for (auto& layer : layers_) layer.forward(tokens_);
+  run_stages(0, stage_count(), frames);
+  return result();
+}
+
+void WindowEncoder::run_stages(int first, int last, const nn::MatrixRM& frames) {
+  for (int stage = first; stage < last; ++stage) {
+    if (stage == 0) {
+      input_.forward_rows(frames, projected_);
+      tokens_.row(0) = query_.transpose();
+      tokens_.bottomRows(projected_.rows()) = projected_;
+      tokens_ += positions_;
+      continue;
+    }
+    auto& layer = layers_[static_cast<std::size_t>((stage - 1) / 2)];
+    if ((stage - 1) % 2 == 0)
+      layer.forward_attention(tokens_);
+    else
+      layer.forward_feed_forward(tokens_);
+  }
+}
+
+const nn::Vector& WindowEncoder::result() {
   out_ = tokens_.row(0).transpose();
   return out_;
 }
@@ -81,14 +100,15 @@ class SparsebodyNetwork final : public PoseNetwork {
   void reset() override {
     lstm_.reset();
     ticks_ = 0;
+    job_running_ = false;
   }
-  void set_embedding_cadence(int ticks) override { cadence_ = ticks > 0 ? ticks : 1; }
+  void set_embedding_cadence(int ticks) override {
+    cadence_ = ticks > 0 ? ticks : 1;
+    job_running_ = false;  // a job's stages are shared out for the old cadence
+  }
   int embedding_cadence() const override { return cadence_; }
   void step(const ModelWindow& window, PoseVector& out) override {
-    if (ticks_ % cadence_ == 0) {
-      window_rows(window, window_, rows_);
-      me_ = encoder_.forward(rows_);
-    }
+    update_embedding(window);
     ++ticks_;
     const auto mapped = mapper_.out();
     mapper_.forward(me_, input_.head(mapped));
@@ -100,6 +120,28 @@ class SparsebodyNetwork final : public PoseNetwork {
   }
 
  private:
+  // model/embedding_schedule.hpp: inline at stream start and at cadence 1, otherwise a
+  // job over the window of tick k = N, 2N, ... whose stages are shared out over N ticks.
+  void update_embedding(const ModelWindow& window) {
+    if (ticks_ == 0 || cadence_ == 1) {
+      window_rows(window, window_, rows_);
+      me_ = encoder_.forward(rows_);
+      return;
+    }
+    const auto slot = static_cast<int>(ticks_ % static_cast<std::uint64_t>(cadence_));
+    if (slot == 0) {
+      window_rows(window, window_, rows_);  // the job's window, kept until it finishes
+      job_running_ = true;
+    }
+    if (!job_running_) return;
+    const StageRange r = stages_for_slot(slot, cadence_, encoder_.stage_count());
+    encoder_.run_stages(r.first, r.last, rows_);
+    if (slot == cadence_ - 1) {
+      me_ = encoder_.result();
+      job_running_ = false;
+    }
+  }
+
   WindowEncoder encoder_;
   nn::Linear mapper_, head_;
   nn::Lstm lstm_;
@@ -107,6 +149,7 @@ class SparsebodyNetwork final : public PoseNetwork {
   nn::Vector me_, input_, pose_;
   int cadence_ = 1, window_ = 60;
   std::uint64_t ticks_ = 0;
+  bool job_running_ = false;
 };
 
 class LstmNetwork final : public PoseNetwork {

@@ -23,6 +23,13 @@ class WindowEncoder {
   // `frames` holds window rows of in_dim features, oldest first.
   const nn::Vector& forward(const nn::MatrixRM& frames);
 
+  // The same pass in stages, so that it can be spread over ticks: stage 0 projects the
+  // frames into tokens, then each layer's attention and feed-forward halves in turn.
+  int stage_count() const { return 1 + 2 * static_cast<int>(layers_.size()); }
+  void run_stages(int first, int last, const nn::MatrixRM& frames);
+  // The query token's output after the last stage.
+  const nn::Vector& result();
+
  private:
   nn::Linear input_;
   nn::Vector query_;

@@ -25,6 +25,16 @@ const std::array<std::string, kFeatureCount>& feature_column_names() {
   return names;
 }
 
+std::string_view to_string(VelocitySource s) {
+  return s == VelocitySource::world ? "world" : "normalised";
+}
+
+std::optional<VelocitySource> parse_velocity_source(std::string_view name) {
+  if (name == "world") return VelocitySource::world;
+  if (name == "normalised") return VelocitySource::normalised;
+  return std::nullopt;
+}
+
 void FeatureExtractor::compute(const AlignedFrame& frame, FeatureFrame& out) {
   if (frame.index == 0) reset();
   double mean_x = 0.0;
@@ -40,12 +50,15 @@ void FeatureExtractor::compute(const AlignedFrame& frame, FeatureFrame& out) {
     const Pose& pose = frame.poses[d];
     const bool valid = frame.state[d] != DeviceState::lost;
     const bool first = !has_previous_[d] || !valid;
-    const Vec3 velocity = first ? Vec3::Zero() : Vec3(pose.position - previous_[d].position);
+    const Vec3 normalised(pose.position.x() - mean_x, pose.position.y(),
+                          pose.position.z() - mean_z);
+    const Vec3 velocity = first ? Vec3::Zero()
+                          : velocity_ == VelocitySource::world
+                              ? Vec3(pose.position - previous_[d].position)
+                              : Vec3(normalised - previous_normalised_[d]);
     const Mat3 r = pose.orientation.toRotationMatrix();
     const Mat3 dr = first ? Mat3::Identity()
                           : Mat3(r * previous_[d].orientation.toRotationMatrix().transpose());
-    const Vec3 normalised(pose.position.x() - mean_x, pose.position.y(),
-                          pose.position.z() - mean_z);
     const Rot6d r6 = rot6d_from_matrix(r);
     const Rot6d dr6 = rot6d_from_matrix(dr);
     for (std::size_t a = 0; a < 3; ++a) {
@@ -57,6 +70,7 @@ void FeatureExtractor::compute(const AlignedFrame& frame, FeatureFrame& out) {
       out[kAngularVelocityOffset + 6 * d + k] = static_cast<float>(dr6[k]);
     }
     previous_[d] = pose;
+    previous_normalised_[d] = normalised;
     has_previous_[d] = valid;
   }
 }

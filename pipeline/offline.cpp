@@ -40,9 +40,10 @@ OfflineAlignment align_offline(std::span<const DeviceSample> samples, AlignerCon
   return out;
 }
 
-std::vector<FeatureFrame> compute_features(std::span<const AlignedFrame> frames) {
+std::vector<FeatureFrame> compute_features(std::span<const AlignedFrame> frames,
+                                           VelocitySource velocity) {
   std::vector<FeatureFrame> out(frames.size());
-  FeatureExtractor extractor;
+  FeatureExtractor extractor(velocity);
   for (std::size_t i = 0; i < frames.size(); ++i) extractor.compute(frames[i], out[i]);
   return out;
 }

@@ -20,6 +20,7 @@ struct OfflineAlignment {
 // Samples are taken in the given order (a log's order); policy is forced to wait.
 OfflineAlignment align_offline(std::span<const DeviceSample> samples, AlignerConfig config);
 
-std::vector<FeatureFrame> compute_features(std::span<const AlignedFrame> frames);
+std::vector<FeatureFrame> compute_features(std::span<const AlignedFrame> frames,
+                                           VelocitySource velocity = VelocitySource::world);
 
 }  // namespace sparsebody

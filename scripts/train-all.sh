@@ -3,22 +3,32 @@
 #   bash scripts/train-all.sh BVH_DIR [WORK_DIR]
 # builds the tools, exports the dataset, trains the prior, the sparse encoder, the
 # embeddings, the sparsebody LSTM and both learnt baselines (each stage on a wall-clock
-# budget; TRAIN_MINUTES overrides, e.g. "prior=8,encoder=7,sparsebody=24,lstm=20,avatarposer=22"),
+# budget; TRAIN_MINUTES overrides, e.g. "prior=14,encoder=12,sparsebody=45,lstm=45,avatarposer=45"),
 # exports the weight files into model/weights and evaluates every model on the validation
 # takes. Re-running resumes from the checkpoints in WORK_DIR.
+# Two single-threaded processes train side by side (ours; the two learnt baselines): on
+# these small networks one PyTorch thread per core is 2-3x faster than two threads in one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bvh=${1:?usage: train-all.sh BVH_DIR [WORK_DIR]}
 work=${2:-build/train}
-minutes=${TRAIN_MINUTES:-prior=8,encoder=7,sparsebody=24,lstm=20,avatarposer=22}
+minutes=${TRAIN_MINUTES:-prior=14,encoder=12,sparsebody=45,lstm=45,avatarposer=45}
 bash scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release -j"$(nproc)"
 cli=./build/release/cli/sparsebody
 mkdir -p "$work"
 [ -f "$work/data.safetensors" ] || "$cli" dataset --bvh "$bvh" --out "$work/data.safetensors"
-(cd training && /usr/bin/python3 -m sparsebody_train.train --data "../$work/data.safetensors" \
-   --out "../$work" --minutes "$minutes" --resume)
+train() {
+  (cd training && OMP_NUM_THREADS=1 /usr/bin/python3 -m sparsebody_train.train --threads 1 \
+     --data "../$work/data.safetensors" --out "../$work" --minutes "$minutes" --resume --stages "$1")
+}
+(train prior,encoder,embeddings,sparsebody 2>&1 | tee "$work/train_ours.log") &
+ours=$!
+(train lstm,avatarposer 2>&1 | tee "$work/train_baselines.log") &
+baselines=$!
+wait "$ours"
+wait "$baselines"
 (cd training && /usr/bin/python3 -m sparsebody_train.export --train "../$work" --out ../model/weights)
 SPARSEBODY_MODEL_DIR=model/weights "$cli" eval --data "$work/data.safetensors" --json > "$work/eval.json"
 SPARSEBODY_MODEL_DIR=model/weights "$cli" eval --data "$work/data.safetensors"

@@ -35,7 +35,8 @@ target_link_libraries(cli_tests PRIVATE sparsebody_sim sparsebody_pipeline)
 target_compile_definitions(cli_tests PRIVATE SPARSEBODY_CLI="$<TARGET_FILE:sparsebody>")
 add_dependencies(cli_tests sparsebody)
 
-sparsebody_test(model_tests model/parity_test.cpp model/model_file_test.cpp)
+sparsebody_test(model_tests model/parity_test.cpp model/model_file_test.cpp
+  model/embedding_schedule_test.cpp)
 target_link_libraries(model_tests PRIVATE sparsebody_model)
 target_compile_definitions(model_tests PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

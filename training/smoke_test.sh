@@ -39,9 +39,18 @@ for name in ("sparsebody", "lstm", "avatarposer"):
         assert abs(a[key] - b[key]) <= 0.1, (name, key, a[key], b[key])
     print(f"eval agreement {name}: C++ MPJPE {a['mpjpe_cm']:.4f} cm, Python {b['mpjpe_cm']:.4f} cm")
 PY
+# Each embedding cadence gets its own row, and the cadence changes what the model does.
+SPARSEBODY_MODEL_DIR="$work/weights" "$cli" eval --data "$work/data.safetensors" --json \
+  --model sparsebody --model ik --cadence 1,3 > "$work/cadence.json"
+/usr/bin/python3 - "$work/cadence.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert set(r) == {"sparsebody (cadence 1)", "sparsebody (cadence 3)", "ik"}, sorted(r)
+assert r["sparsebody (cadence 1)"]["mpjpe_cm"] != r["sparsebody (cadence 3)"]["mpjpe_cm"]
+PY
 # Replay writes a BVH that reads back as sparsebody's canonical skeleton; bench runs.
 SPARSEBODY_MODEL_DIR="$work/weights" "$cli" replay --bvh "$work/bvh/take_1.bvh" --out-bvh "$work/replay.bvh"
 "$cli" convert --bvh "$work/replay.bvh" --out "$work/replay_again.bvh" | grep -q "sparsebody skeleton"
 SPARSEBODY_MODEL_DIR="$work/weights" "$cli" bench --frames 300 --json > "$work/bench.json"
-grep -q torch_p50_ms "$work/bench.json"
+grep -q speedup_p99 "$work/bench.json"
 echo "training smoke test passed"

@@ -16,13 +16,42 @@ using testing::constant_velocity;
 constexpr double kRate = 60.0;
 
 std::vector<FeatureFrame> features_of(const std::array<testing::Trajectory, kDeviceCount>& traj,
-                                      double seconds = 2.0) {
+                                      double seconds = 2.0,
+                                      VelocitySource velocity = VelocitySource::world) {
   const auto samples = testing::sample_devices(traj, testing::typical_timing(), seconds);
   AlignerConfig config;
   config.rate_hz = kRate;
   const auto aligned = align_offline(samples, config);
   EXPECT_GT(aligned.frames.size(), 60u);
-  return compute_features(aligned.frames);
+  return compute_features(aligned.frames, velocity);
+}
+
+TEST(Features, NormalisedVelocitiesLoseTheSharedHorizontalMotion) {
+  // The ablation variant: velocities of the normalised positions. Walking together in x
+  // and z cancels; each device's own vertical motion and the rest of the frame remain.
+  const Vec3 v0(0.9, 0.1, 1.3), v1(0.9, -0.2, 1.3), v2(0.6, 0.3, 1.0);
+  const std::array<testing::Trajectory, kDeviceCount> traj = {
+      constant_velocity(Vec3(0, 1.6, 0), v0), constant_velocity(Vec3(0.3, 1.0, 0.2), v1),
+      constant_velocity(Vec3(-0.3, 1.1, 0.1), v2)};
+  const auto world = features_of(traj);
+  const auto norm = features_of(traj, 2.0, VelocitySource::normalised);
+  ASSERT_EQ(world.size(), norm.size());
+  const Vec3 mean = (v0 + v1 + v2) / 3.0;
+  const std::array<Vec3, 3> v = {v0, v1, v2};
+  for (std::size_t i = 1; i < norm.size(); ++i)
+    for (std::size_t d = 0; d < 3; ++d) {
+      const Vec3 want(v[d].x() - mean.x(), v[d].y(), v[d].z() - mean.z());
+      for (std::size_t a = 0; a < 3; ++a)
+        EXPECT_NEAR(norm[i][kVelocityOffset + 3 * d + a], want[a] / kRate, 1e-6) << i;
+    }
+  for (std::size_t i = 0; i < norm.size(); ++i)
+    for (std::size_t k = 0; k < kFeatureCount; ++k)
+      if (k < kVelocityOffset || k >= kRotationOffset) {
+        EXPECT_EQ(norm[i][k], world[i][k]);
+      }
+  EXPECT_EQ(parse_velocity_source("normalised"), VelocitySource::normalised);
+  EXPECT_EQ(to_string(VelocitySource::world), "world");
+  EXPECT_FALSE(parse_velocity_source("global").has_value());
 }
 
 TEST(Features, ColumnNamesFollowTheDocumentedLayout) {

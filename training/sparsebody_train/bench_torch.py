@@ -1,6 +1,6 @@
-"""Per-tick latency of a weight file's network in PyTorch eager mode, streaming exactly as
-the C++ runtime does (one tick at a time, the LSTM state carried, the embedding every
-`cadence` ticks). `sparsebody bench` runs this in the same run to print the ratio.
+"""Per-tick latency of a weight file's network in PyTorch eager mode, streaming as the C++
+runtime does (one tick at a time, the LSTM state carried, one embedding per `cadence` ticks:
+the same work, though eager PyTorch runs each embedding pass whole rather than spread). `sparsebody bench` runs this in the same run to print the ratio.
 
     /usr/bin/python3 -m sparsebody_train.bench_torch --model W.safetensors [--frames 2000] [--cadence K]
 """

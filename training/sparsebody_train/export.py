@@ -29,17 +29,36 @@ def build(kind, arch):
     return {"avatarposer": AvatarPoser(arch)}
 
 
+def fold_feature_norm(module):
+    """Folds a module's FeatureNorm into the layer that reads the features:
+    W (x - m) / s + b = (W / s) x + (b - (W / s) m). The module computes the same function
+    afterwards, with an identity FeatureNorm, which the weight file leaves out."""
+    norm = getattr(module, "feature_norm", None)
+    if norm is None:
+        return
+    weight, bias, cols = module.feature_input()
+    with torch.no_grad():
+        scaled = weight[:, cols] / norm.std
+        bias -= scaled @ norm.mean
+        weight[:, cols] = scaled
+        norm.set(torch.zeros_like(norm.mean), torch.ones_like(norm.std))
+
+
 def tensors_of(parts):
     out = {}
     for prefix, module in parts.items():
+        fold_feature_norm(module)
         for k, v in module.state_dict().items():
+            if k.startswith("feature_norm."):
+                continue
             out[f"{prefix}.{k}"] = v.detach().cpu().numpy().astype(np.float32)
     return out
 
 
-def metadata(kind, arch, rate, data_hash, description):
+def metadata(kind, arch, rate, data_hash, description, velocity_source="world"):
     return {"format": "sparsebody-model", "format_version": FORMAT_VERSION, "model": kind,
             "architecture": json.dumps(arch, sort_keys=True), "feature_version": FEATURE_VERSION,
+            "velocity_source": velocity_source,
             "rate_hz": rate, "data_hash": data_hash or "", "description": description,
             "exported": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")}
 
@@ -51,8 +70,12 @@ def load_weight_file(path):
     kind = meta["model"]
     parts = build(kind, arch)
     for prefix, module in parts.items():
-        module.load_state_dict({k[len(prefix) + 1:]: torch.from_numpy(np.array(v)) for k, v in t.items()
-                                if k.startswith(prefix + ".")})
+        state = {k[len(prefix) + 1:]: torch.from_numpy(np.array(v)) for k, v in t.items()
+                 if k.startswith(prefix + ".")}
+        for k, v in module.state_dict().items():  # folded away at export: identity
+            if k.startswith("feature_norm."):
+                state.setdefault(k, v)
+        module.load_state_dict(state)
         module.eval()
     return kind, arch, parts
 
@@ -85,7 +108,8 @@ def export_trained(train_dir, out_dir):
         path = os.path.join(out_dir, f"{kind}.safetensors")
         safetensors_io.write(path, tensors_of(parts),
                              metadata(kind, arch, info["rate_hz"], info.get("data_hash"),
-                                      f"sparsebody {kind} model trained by sparsebody_train"))
+                                      f"sparsebody {kind} model trained by sparsebody_train",
+                                      info.get("velocity_source", "world")))
         print(f"export: {path} ({os.path.getsize(path) / 1e6:.2f} MB)")
 
 
@@ -105,6 +129,8 @@ def write_parity_fixtures(out_dir, frames=80, seed=3):
         for m in parts.values():  # larger-than-init weights so errors are not hidden
             for p in m.parameters():
                 p.data.mul_(3.0)
+            if hasattr(m, "feature_norm"):  # so the fold at export is tested too
+                m.feature_norm.set(rng.standard_normal(54) * 0.3, 0.2 + rng.random(54))
         # ... but outputs of the size trained 6D values have (about 1), so the 1e-4
         # tolerance means the same thing as for a real model: scale the output layers.
         pose = predict(kind, parts, arch, features)

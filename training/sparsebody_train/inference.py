@@ -1,7 +1,7 @@
 """Streaming inference exactly as the C++ runtime does it (model/body_estimator.hpp):
-causal 60-frame windows padded with the first frame, the motion embedding recomputed every
-`cadence` ticks and held in between, the LSTM run statefully over the whole stream, 6D
-decoded by Gram-Schmidt, FK, and head anchoring on the headset's position."""
+causal 60-frame windows padded with the first frame, the motion embedding on the schedule
+of `embedding_source_ticks`, the LSTM run statefully over the whole stream, 6D decoded by
+Gram-Schmidt, FK, and head anchoring on the headset's position."""
 import numpy as np
 import torch
 
@@ -16,12 +16,25 @@ def causal_windows(features, frames, window):
     return features[np.maximum(t, 0)]
 
 
+def embedding_source_ticks(n, cadence):
+    """For each tick j of a stream, the tick whose causal window gave the motion embedding
+    the LSTM uses at j (model/embedding_schedule.hpp). With cadence N > 1 the runtime starts
+    an embedding at ticks N, 2N, ... and spreads its computation over N ticks, so the one
+    started at k is used from tick k + N - 1 on; the embedding of tick 0 is computed at once
+    when the stream starts. N = 1 computes every tick's own embedding inline."""
+    j = np.arange(n)
+    if cadence <= 1:
+        return j
+    return cadence * np.maximum(0, (j + 1 - cadence) // cadence)
+
+
 @torch.no_grad()
 def predict_sparsebody(encoder, sequence, features, cadence, window=60):
     f = np.array(features, dtype=np.float32)
-    frames = np.arange(0, len(f), cadence)
-    z = encoder(torch.from_numpy(causal_windows(f, frames, window))).numpy()
-    me = np.repeat(z, cadence, axis=0)[: len(f)]
+    source = embedding_source_ticks(len(f), cadence)
+    ticks, which = np.unique(source, return_inverse=True)
+    z = encoder(torch.from_numpy(causal_windows(f, ticks, window))).numpy()
+    me = z[which]
     pred, _ = sequence(torch.from_numpy(f)[None], torch.from_numpy(me)[None])
     return pred[0].numpy()
 

@@ -15,9 +15,28 @@ DEFAULT_ARCH = {
     "d_model": 64, "heads": 4, "ff": 128, "encoder_layers": 2, "decoder_layers": 2,
     "dropout": 0.1,
     "me_mapped": 64, "lstm_hidden": 128, "lstm_layers": 3, "lstm_dropout": 0.2,
-    "me_cadence": 5,
+    "me_cadence": 3,
     "ap_window": 40, "ap_d_model": 256, "ap_heads": 8, "ap_ff": 512, "ap_layers": 3,
 }
+
+
+class FeatureNorm(nn.Module):
+    """Standardises the 54 features with training-set statistics (positions in metres,
+    velocities in metres per tick and near-identity 6D differ by orders of magnitude).
+    Export folds it into the first layer that reads the features, so the runtime never
+    sees it (export.fold_feature_norm)."""
+
+    def __init__(self):
+        super().__init__()
+        self.register_buffer("mean", torch.zeros(FEATURES))
+        self.register_buffer("std", torch.ones(FEATURES))
+
+    def set(self, mean, std):
+        self.mean.copy_(torch.as_tensor(mean, dtype=torch.float32))
+        self.std.copy_(torch.as_tensor(std, dtype=torch.float32))
+
+    def forward(self, x):
+        return (x - self.mean) / self.std
 
 
 def sinusoidal(length, d):
@@ -80,10 +99,15 @@ class SparseEncoder(nn.Module):
 
     def __init__(self, arch):
         super().__init__()
+        self.feature_norm = FeatureNorm()
         self.encoder = WindowEncoder(FEATURES, arch)
 
     def forward(self, features):
-        return self.encoder(features)
+        return self.encoder(self.feature_norm(features))
+
+    def feature_input(self):
+        """(weight, bias, feature columns) of the layer that reads the features."""
+        return self.encoder.input.weight, self.encoder.input.bias, slice(0, FEATURES)
 
 
 class SequenceModel(nn.Module):
@@ -94,6 +118,7 @@ class SequenceModel(nn.Module):
         super().__init__()
         self.use_embedding = use_embedding
         extra = arch["me_mapped"] if use_embedding else 0
+        self.feature_norm = FeatureNorm()
         if use_embedding:
             self.me_mapper = nn.Linear(arch["d_model"], arch["me_mapped"])
         self.lstm = nn.LSTM(FEATURES + extra, arch["lstm_hidden"], arch["lstm_layers"],
@@ -101,11 +126,15 @@ class SequenceModel(nn.Module):
         self.head = nn.Linear(arch["lstm_hidden"], POSE)
 
     def forward(self, features, embedding=None, state=None):
-        x = features
+        x = self.feature_norm(features)
         if self.use_embedding:
-            x = torch.cat([self.me_mapper(embedding), features], dim=-1)
+            x = torch.cat([self.me_mapper(embedding), x], dim=-1)
         h, state = self.lstm(x, state)
         return self.head(h), state
+
+    def feature_input(self):
+        extra = self.lstm.input_size - FEATURES
+        return self.lstm.weight_ih_l0, self.lstm.bias_ih_l0, slice(extra, extra + FEATURES)
 
 
 class AvatarPoser(nn.Module):
@@ -116,6 +145,7 @@ class AvatarPoser(nn.Module):
     def __init__(self, arch):
         super().__init__()
         d = arch["ap_d_model"]
+        self.feature_norm = FeatureNorm()
         self.input = nn.Linear(FEATURES, d)
         layer = nn.TransformerEncoderLayer(d, arch["ap_heads"], arch["ap_ff"], arch["dropout"],
                                            activation="relu", batch_first=True)
@@ -124,11 +154,14 @@ class AvatarPoser(nn.Module):
         self.local_head = nn.Sequential(nn.Linear(d, d), nn.ReLU(), nn.Linear(d, POSE - 6))
 
     def forward(self, window):  # [B, 40, 54] -> [B, 132]
-        h = self.input(window)
+        h = self.input(self.feature_norm(window))
         for layer in self.layers:
             h = layer(h)
         last = h[:, -1]
         return torch.cat([self.global_head(last), self.local_head(last)], dim=-1)
+
+    def feature_input(self):
+        return self.input.weight, self.input.bias, slice(0, FEATURES)
 
 
 def _clone(layer):

@@ -22,11 +22,12 @@ import torch.distributed as dist
 
 from . import losses
 from .data import Dataset, WindowSampler, to_tensor
+from .inference import embedding_source_ticks
 from .models import DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel, SparseEncoder
 
 STAGES = ["prior", "encoder", "embeddings", "sparsebody", "lstm", "avatarposer"]
-DEFAULT_MINUTES = {"prior": 8, "encoder": 8, "embeddings": 0, "sparsebody": 12, "lstm": 10,
-                   "avatarposer": 12}
+DEFAULT_MINUTES = {"prior": 14, "encoder": 12, "embeddings": 0, "sparsebody": 45, "lstm": 45,
+                   "avatarposer": 45}
 BATCH = {"prior": 64, "encoder": 64, "sparsebody": 32, "lstm": 32, "avatarposer": 64}
 LR = {"prior": 1e-3, "encoder": 1e-3, "sparsebody": 2e-3, "lstm": 2e-3, "avatarposer": 1e-3}
 SEQ_LENGTH = 90   # LSTM training windows (3 s at 30 Hz)
@@ -156,28 +157,46 @@ def load_checkpoint(out, name, model):
 
 
 def compute_embeddings(data, encoder, cadence, device, batch=512):
-    """Motion embedding of every frame as the runtime computes it: the encoder runs on the
-    causal window at frames 0, K, 2K, ... of each clip and each result is held for K frames."""
+    """Motion embedding of every frame as the runtime computes it: on the schedule of
+    inference.embedding_source_ticks, from causal windows of each clip."""
     d = encoder.encoder.query.shape[0]
     out = np.zeros((data.features.shape[0], d), dtype=np.float32)
-    starts, frames = [], []
+    starts, frames, targets = [], [], []
     for c in range(len(data.clip_start)):
         s, n = int(data.clip_start[c]), int(data.clip_length[c])
-        for t in range(0, n, cadence):
-            starts.append(s)
-            frames.append(s + t)
+        ticks, which = np.unique(embedding_source_ticks(n, cadence), return_inverse=True)
+        base = len(frames)
+        starts += [s] * len(ticks)
+        frames += list(s + ticks)
+        targets.append((s, n, base + which))
     starts, frames = np.array(starts), np.array(frames)
     offs = np.arange(-59, 1)
+    z = np.zeros((len(frames), d), dtype=np.float32)
     encoder.eval()
     with torch.no_grad():
         for i in range(0, len(frames), batch):
             idx = np.maximum(frames[i:i + batch, None] + offs[None], starts[i:i + batch, None])
-            z = encoder(to_tensor(data.features[idx]).to(device)).cpu().numpy()
-            for k, f in enumerate(frames[i:i + batch]):
-                clip = data.frame_clip[f]
-                end = min(f + cadence, int(data.clip_start[clip] + data.clip_length[clip]))
-                out[f:end] = z[k]
+            z[i:i + batch] = encoder(to_tensor(data.features[idx]).to(device)).cpu().numpy()
+    for s, n, rows in targets:
+        out[s:s + n] = z[rows]
     return out
+
+
+def feature_statistics(data, clips):
+    """Per-column mean and standard deviation of the features of the training takes. A
+    column that never varies (the head's horizontal position after normalisation) keeps
+    scale 1 so its noise is not amplified."""
+    rows = np.concatenate([np.arange(data.clip_start[c], data.clip_start[c] + data.clip_length[c])
+                           for c in clips])
+    f = data.features[rows].astype(np.float64)
+    mean, std = f.mean(axis=0), f.std(axis=0)
+    std = np.where(std > 1e-4, std, 1.0)
+    return mean.astype(np.float32), std.astype(np.float32)
+
+
+def with_feature_norm(model, stats):
+    unwrap(model).feature_norm.set(*stats)
+    return model
 
 
 def main(argv=None):
@@ -187,7 +206,9 @@ def main(argv=None):
     p.add_argument("--stages", default=",".join(STAGES))
     p.add_argument("--minutes", default="", help="per-stage budgets, e.g. prior=8,lstm=10")
     p.add_argument("--resume", action="store_true")
-    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--threads", type=int, default=1,
+                   help="PyTorch threads per process; on 2 cores one thread per process is "
+                        "about 2-3x faster than two for these small networks")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--no-velocity-loss", action="store_true", help="ablation: drop the MPJVE term")
     args = p.parse_args(argv)
@@ -207,14 +228,19 @@ def main(argv=None):
 
     data = Dataset(args.data)
     arch = dict(DEFAULT_ARCH)
-    with open(os.path.join(args.out, "architecture.json"), "w") as f:
+    # Atomically: the two processes of train-all.sh write the same file at start.
+    info_path = os.path.join(args.out, "architecture.json")
+    with open(f"{info_path}.{os.getpid()}", "w") as f:
         json.dump({"architecture": arch, "data": os.path.abspath(args.data),
-                   "data_hash": data.meta.get("source_hash"), "rate_hz": data.rate}, f, indent=1)
+                   "data_hash": data.meta.get("source_hash"), "rate_hz": data.rate,
+                   "velocity_source": data.meta.get("velocity_source", "world")}, f, indent=1)
+    os.replace(f"{info_path}.{os.getpid()}", info_path)
     train = WindowSampler(data, "train", args.seed * 1000 + run.rank)
     val_split = "validation" if len(data.split_clips("validation")) else "train"
     if val_split == "train":
         run.log("train: warning: the dataset has no validation takes; validating on training takes")
     val = WindowSampler(data, val_split, 12345)  # fixed draws: comparable validation losses
+    stats = feature_statistics(data, train.clips)
     dev = run.device
     run.log(f"train: {len(train.clips)} train clips, {len(val.clips)} validation clips, "
             f"{data.features.shape[0]} ticks at {data.rate} Hz, {run.world} process(es)")
@@ -249,7 +275,7 @@ def main(argv=None):
         prior = load_checkpoint(args.out, "prior", MotionPrior(arch)).to(dev).eval()
         for q in prior.parameters():
             q.requires_grad_(False)
-        enc = run.wrap(SparseEncoder(arch))
+        enc = run.wrap(with_feature_norm(SparseEncoder(arch), stats))
 
         def enc_losses(idx, clips):
             m = to_tensor(data.motion(idx)).to(dev)
@@ -269,7 +295,7 @@ def main(argv=None):
         enc = load_checkpoint(args.out, "encoder", SparseEncoder(arch)).to(dev)
         t0 = time.time()
         np.save(emb_path, compute_embeddings(data, enc, arch["me_cadence"], dev))
-        run.log(f"[embeddings] every {arch['me_cadence']} frames, {time.time() - t0:.0f} s -> {emb_path}")
+        run.log(f"[embeddings] cadence {arch['me_cadence']}, {time.time() - t0:.0f} s -> {emb_path}")
     if run.distributed:
         dist.barrier()
 
@@ -278,7 +304,7 @@ def main(argv=None):
         if name not in stages:
             continue
         emb = np.load(emb_path, mmap_mode="r") if use_me else None
-        model = run.wrap(SequenceModel(arch, use_embedding=use_me))
+        model = run.wrap(with_feature_norm(SequenceModel(arch, use_embedding=use_me), stats))
 
         def seq_losses(idx, clips, at_start, model=model, emb=emb):
             x = to_tensor(data.features[idx]).to(dev)
@@ -301,7 +327,7 @@ def main(argv=None):
             lambda f=seq_losses: f(*vb))
 
     if "avatarposer" in stages:
-        ap = run.wrap(AvatarPoser(arch))
+        ap = run.wrap(with_feature_norm(AvatarPoser(arch), stats))
 
         def ap_losses(idx, clips):
             pred = ap(to_tensor(data.features[idx]).to(dev))

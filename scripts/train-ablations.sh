@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The model card's ablations of the default model, each trained with the same code and
+# the same budget as a reference run of the default settings:
+#   bash scripts/train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]
+# WORK_DIR is train-all.sh's (its dataset, prior, sparse encoder and embeddings are reused).
+# ABLATIONS, comma-separated, run one after another (default: all three):
+#   reference            the default settings at the ablation budget
+#   no-velocity-loss     without the MPJVE term of the loss
+#   normalised-velocity  velocity features from the normalised positions (its own dataset
+#                        export and sparse encoder; the prior does not see features)
+# Budgets: ABLATION_MINUTES (default "encoder=12,sparsebody=20"). Each run ends with
+# WORK_DIR/ablations/NAME/eval.json, from the C++ evaluation on the validation takes.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bvh=${1:?usage: train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]}
+work=$(realpath "${2:-build/train}")
+ablations=${3:-reference,no-velocity-loss,normalised-velocity}
+minutes=${ABLATION_MINUTES:-encoder=12,sparsebody=20}
+cli=$(realpath ./build/release/cli/sparsebody)
+[ -x "$cli" ] || { cmake --preset release && cmake --build --preset release -j"$(nproc)"; }
+for f in data.safetensors prior.ckpt encoder.ckpt embeddings.npy; do
+  [ -e "$work/$f" ] || { echo "train-ablations: $work/$f is missing; run scripts/train-all.sh first" >&2; exit 1; }
+done
+
+train() {  # DIR DATA STAGES [extra train.py options]
+  local dir=$1 data=$2 stages=$3
+  shift 3
+  (cd training && OMP_NUM_THREADS=1 /usr/bin/python3 -m sparsebody_train.train --threads 1 \
+     --data "$data" --out "$dir" --stages "$stages" --minutes "$minutes" --resume "$@")
+  (cd training && /usr/bin/python3 -m sparsebody_train.export --train "$dir" --out "$dir/weights")
+  "$cli" eval --data "$data" --model "$dir/weights/sparsebody.safetensors" --json > "$dir/eval.json"
+}
+
+for name in ${ablations//,/ }; do
+  dir="$work/ablations/$name"
+  mkdir -p "$dir"
+  cp -n "$work/prior.ckpt" "$dir/"
+  case "$name" in
+    reference | no-velocity-loss)
+      cp -n "$work/encoder.ckpt" "$work/embeddings.npy" "$dir/"
+      flags=()
+      [ "$name" = no-velocity-loss ] && flags=(--no-velocity-loss)
+      train "$dir" "$work/data.safetensors" sparsebody "${flags[@]}"
+      ;;
+    normalised-velocity)
+      data="$work/data_normalised_velocity.safetensors"
+      [ -f "$data" ] || "$cli" dataset --bvh "$bvh" --out "$data" --velocity-from normalised
+      train "$dir" "$data" encoder,embeddings,sparsebody
+      ;;
+    *)
+      echo "train-ablations: unknown ablation '$name'" >&2
+      exit 1
+      ;;
+  esac
+  echo "train-ablations: $name -> $dir/eval.json"
+done
