@@ -161,6 +161,8 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
   w.set_metadata("rate_hz", std::to_string(options.rate_hz));
   w.set_metadata("augmentations", std::to_string(options.augmentations));
   w.set_metadata("validation_fraction", std::to_string(options.validation_fraction));
+  w.set_metadata("seed", std::to_string(options.seed));
+  w.set_metadata("random_yaw", options.random_yaw ? "true" : "false");
   w.set_metadata("source_hash", hex(source_hash));
   w.set_metadata("clips", clips.dump());
   const Status st = w.write(out_path);

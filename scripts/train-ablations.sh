@@ -16,8 +16,9 @@ bvh=${1:?usage: train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]}
 work=$(realpath "${2:-build/train}")
 ablations=${3:-reference,no-velocity-loss,normalised-velocity}
 minutes=${ABLATION_MINUTES:-encoder=12,sparsebody=20}
-cli=$(realpath ./build/release/cli/sparsebody)
+cli=${SPARSEBODY_CLI:-./build/release/cli/sparsebody}
 [ -x "$cli" ] || { cmake --preset release && cmake --build --preset release -j"$(nproc)"; }
+cli=$(realpath "$cli")
 for f in data.safetensors prior.ckpt encoder.ckpt embeddings.npy; do
   [ -e "$work/$f" ] || { echo "train-ablations: $work/$f is missing; run scripts/train-all.sh first" >&2; exit 1; }
 done
@@ -44,7 +45,18 @@ for name in ${ablations//,/ }; do
       ;;
     normalised-velocity)
       data="$work/data_normalised_velocity.safetensors"
-      [ -f "$data" ] || "$cli" dataset --bvh "$bvh" --out "$data" --velocity-from normalised
+      # The same export as the reference data but for the velocities: same takes, split,
+      # augmentations, seeds and yaws.
+      if [ ! -f "$data" ]; then
+        read -r -a same < <(cd training && /usr/bin/python3 -c '
+import sys
+from sparsebody_train import safetensors_io
+_, m = safetensors_io.read(sys.argv[1])
+args = ["--rate", m["rate_hz"], "--augmentations", m["augmentations"],
+        "--validation-fraction", m["validation_fraction"], "--seed", m.get("seed", "1")]
+print(" ".join(args + (["--no-yaw"] if m.get("random_yaw") == "false" else [])))' "$work/data.safetensors")
+        "$cli" dataset --bvh "$bvh" --out "$data" --velocity-from normalised "${same[@]}"
+      fi
       train "$dir" "$data" encoder,embeddings,sparsebody
       ;;
     *)

@@ -39,6 +39,14 @@ for name in ("sparsebody", "lstm", "avatarposer"):
         assert abs(a[key] - b[key]) <= 0.1, (name, key, a[key], b[key])
     print(f"eval agreement {name}: C++ MPJPE {a['mpjpe_cm']:.4f} cm, Python {b['mpjpe_cm']:.4f} cm")
 PY
+# The ablation script runs every ablation end to end on the same tiny data.
+ln -s "$work/data.safetensors" "$work/train/data.safetensors"
+SPARSEBODY_CLI="$cli" ABLATION_MINUTES=encoder=0.03,sparsebody=0.03 \
+  bash "$here/../scripts/train-ablations.sh" "$work/bvh" "$work/train"
+for a in reference no-velocity-loss normalised-velocity; do
+  grep -q mpjpe_cm "$work/train/ablations/$a/eval.json"
+done
+grep -q '"velocity_source": "normalised"' "$work/train/ablations/normalised-velocity/architecture.json"
 # Each embedding cadence gets its own row, and the cadence changes what the model does.
 SPARSEBODY_MODEL_DIR="$work/weights" "$cli" eval --data "$work/data.safetensors" --json \
   --model sparsebody --model ik --cadence 1,3 > "$work/cadence.json"
