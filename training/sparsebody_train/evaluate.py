@@ -60,7 +60,7 @@ def main(argv=None):
     p.add_argument("--all", action="store_true", help="every clip, not just validation")
     p.add_argument("--json", action="store_true")
     args = p.parse_args(argv)
-    torch.set_num_threads(2)
+    torch.set_num_threads(1)  # faster than 2 on these small networks (train.py --threads)
     data = Dataset(args.data)
     clips = np.arange(len(data.clip_start)) if args.all else data.split_clips("validation")
     out = {m: evaluate(data, load_weights(m), clips) for m in args.model}
