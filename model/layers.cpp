@@ -1,6 +1,7 @@
 #include "model/layers.hpp"
 
 #include <cmath>
+#include <unsupported/Eigen/SpecialFunctions>
 
 namespace sparsebody::nn {
 namespace {
@@ -13,8 +14,12 @@ Status copy_into(const ModelFile& f, const std::string& name, std::vector<std::i
   return Ok{};
 }
 
-inline float gelu(float v) {
-  return 0.5f * v * (1.0f + std::erf(v * 0.70710678118654752f));
+// GELU with the exact erf, as PyTorch's default. Eigen's array erf is vectorised (a
+// rational approximation to float precision); std::erf per element cost more than all the
+// encoder's matrix products together.
+template <typename Array>
+void gelu_in_place(Array&& a) {
+  a = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
 }
 
 }  // namespace
@@ -60,7 +65,7 @@ void activate(MatrixRM& x, Activation a) {
   if (a == Activation::relu) {
     x = x.cwiseMax(0.0f);
   } else {
-    x = x.unaryExpr([](float v) { return gelu(v); });
+    gelu_in_place(x.array());
   }
 }
 
@@ -68,7 +73,7 @@ void activate(Eigen::Ref<Vector> x, Activation a) {
   if (a == Activation::relu) {
     x = x.cwiseMax(0.0f);
   } else {
-    x = x.unaryExpr([](float v) { return gelu(v); });
+    gelu_in_place(x.array());
   }
 }
 
