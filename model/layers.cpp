@@ -32,9 +32,14 @@ Status Linear::load_named(const ModelFile& f, const std::string& weight, const s
   return copy_into(f, bias, {out}, b_.data());
 }
 
-void Linear::forward_rows(const MatrixRM& x, MatrixRM& y) const {
-  y.noalias() = x * w_.transpose();
-  y.rowwise() += b_;
+void Linear::forward_rows(const MatrixRM& x, MatrixRM& y, Eigen::Index rows) const {
+  if (rows < 0) {
+    y.noalias() = x * w_.transpose();
+    y.rowwise() += b_;
+    return;
+  }
+  y.topRows(rows).noalias() = x.topRows(rows) * w_.transpose();
+  y.topRows(rows).rowwise() += b_;
 }
 
 void Linear::forward(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const {
@@ -49,9 +54,10 @@ Status LayerNorm::load(const ModelFile& f, const std::string& prefix, int d) {
   return copy_into(f, prefix + ".bias", {d}, beta_.data());
 }
 
-void LayerNorm::forward_rows(MatrixRM& x) const {
+void LayerNorm::forward_rows(MatrixRM& x, Eigen::Index rows) const {
   const auto d = static_cast<float>(x.cols());
-  for (Eigen::Index r = 0; r < x.rows(); ++r) {
+  const Eigen::Index n = rows < 0 ? x.rows() : rows;
+  for (Eigen::Index r = 0; r < n; ++r) {
     auto row = x.row(r);
     const float mean = row.sum() / d;
     row.array() -= mean;
@@ -61,11 +67,12 @@ void LayerNorm::forward_rows(MatrixRM& x) const {
   }
 }
 
-void activate(MatrixRM& x, Activation a) {
+void activate(MatrixRM& x, Activation a, Eigen::Index rows) {
+  auto top = x.topRows(rows < 0 ? x.rows() : rows);
   if (a == Activation::relu) {
-    x = x.cwiseMax(0.0f);
+    top = top.cwiseMax(0.0f);
   } else {
-    gelu_in_place(x.array());
+    gelu_in_place(top.array());
   }
 }
 
@@ -91,26 +98,28 @@ Status SelfAttention::load(const ModelFile& f, const std::string& prefix, int d,
   return Ok{};
 }
 
-void SelfAttention::forward(const MatrixRM& x, MatrixRM& out) {
+void SelfAttention::forward(const MatrixRM& x, MatrixRM& out, Eigen::Index query_rows) {
   const Eigen::Index t = x.rows();
   const Eigen::Index d = x.cols();
   const Eigen::Index dh = d / heads_;
+  const Eigen::Index nq = query_rows < 0 ? t : query_rows;
   in_proj_.forward_rows(x, qkv_);
   const float scale = 1.0f / std::sqrt(static_cast<float>(dh));
   for (Eigen::Index h = 0; h < heads_; ++h) {
-    const auto q = qkv_.block(0, h * dh, t, dh);
+    const auto q = qkv_.block(0, h * dh, nq, dh);
     const auto k = qkv_.block(0, d + h * dh, t, dh);
     const auto v = qkv_.block(0, 2 * d + h * dh, t, dh);
-    scores_.noalias() = (q * k.transpose()) * scale;
-    for (Eigen::Index r = 0; r < t; ++r) {
-      auto row = scores_.row(r);
+    auto scores = scores_.topRows(nq);
+    scores.noalias() = (q * k.transpose()) * scale;
+    for (Eigen::Index r = 0; r < nq; ++r) {
+      auto row = scores.row(r);
       const float m = row.maxCoeff();
       row = (row.array() - m).exp();
       row /= row.sum();
     }
-    context_.block(0, h * dh, t, dh).noalias() = scores_ * v;
+    context_.block(0, h * dh, nq, dh).noalias() = scores * v;
   }
-  out_proj_.forward_rows(context_, out);
+  out_proj_.forward_rows(context_, out, query_rows);
 }
 
 Status EncoderLayer::load(const ModelFile& f, const std::string& prefix, int d, int heads, int ff,
@@ -127,18 +136,20 @@ Status EncoderLayer::load(const ModelFile& f, const std::string& prefix, int d, 
   return Ok{};
 }
 
-void EncoderLayer::forward_attention(MatrixRM& x) {
-  attention_.forward(x, attended_);
-  x += attended_;
-  norm1_.forward_rows(x);
+void EncoderLayer::forward_attention(MatrixRM& x, Eigen::Index rows) {
+  attention_.forward(x, attended_, rows);
+  const Eigen::Index n = rows < 0 ? x.rows() : rows;
+  x.topRows(n) += attended_.topRows(n);
+  norm1_.forward_rows(x, rows);
 }
 
-void EncoderLayer::forward_feed_forward(MatrixRM& x) {
-  linear1_.forward_rows(x, hidden_);
-  activate(hidden_, act_);
-  linear2_.forward_rows(hidden_, ffout_);
-  x += ffout_;
-  norm2_.forward_rows(x);
+void EncoderLayer::forward_feed_forward(MatrixRM& x, Eigen::Index rows) {
+  const Eigen::Index n = rows < 0 ? x.rows() : rows;
+  linear1_.forward_rows(x, hidden_, rows);
+  activate(hidden_, act_, rows);
+  linear2_.forward_rows(hidden_, ffout_, rows);
+  x.topRows(n) += ffout_.topRows(n);
+  norm2_.forward_rows(x, rows);
 }
 
 Status Lstm::load(const ModelFile& f, const std::string& prefix, int in, int hidden, int layers) {

@@ -24,8 +24,9 @@ class Linear {
                     int out);
   int in() const { return static_cast<int>(w_.cols()); }
   int out() const { return static_cast<int>(w_.rows()); }
-  // Rows of x are inputs: y = x W^T + b (y preallocated [rows, out]).
-  void forward_rows(const MatrixRM& x, MatrixRM& y) const;
+  // Rows of x are inputs: y = x W^T + b (y preallocated [rows, out]); with `rows` >= 0
+  // only the first `rows` rows.
+  void forward_rows(const MatrixRM& x, MatrixRM& y, Eigen::Index rows = -1) const;
   void forward(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const;
 
  private:
@@ -37,14 +38,15 @@ class Linear {
 class LayerNorm {
  public:
   Status load(const ModelFile& f, const std::string& prefix, int d);
-  void forward_rows(MatrixRM& x) const;
+  void forward_rows(MatrixRM& x, Eigen::Index rows = -1) const;
 
  private:
   Eigen::RowVectorXf gamma_, beta_;
 };
 
 enum class Activation { gelu, relu };
-void activate(MatrixRM& x, Activation a);
+// With `rows` >= 0 only the first `rows` rows.
+void activate(MatrixRM& x, Activation a, Eigen::Index rows = -1);
 void activate(Eigen::Ref<Vector> x, Activation a);
 
 // PyTorch's MultiheadAttention for self-attention without a mask: packed in_proj, per-head
@@ -52,7 +54,9 @@ void activate(Eigen::Ref<Vector> x, Activation a);
 class SelfAttention {
  public:
   Status load(const ModelFile& f, const std::string& prefix, int d, int heads, int tokens);
-  void forward(const MatrixRM& x, MatrixRM& out);
+  // With `query_rows` >= 0 only the first query_rows tokens' outputs are computed (every
+  // token still serves as key and value).
+  void forward(const MatrixRM& x, MatrixRM& out, Eigen::Index query_rows = -1);
 
  private:
   int heads_ = 1;
@@ -70,9 +74,11 @@ class EncoderLayer {
     forward_attention(x);
     forward_feed_forward(x);
   }
-  // The two halves, so a caller can spread one layer over two ticks.
-  void forward_attention(MatrixRM& x);
-  void forward_feed_forward(MatrixRM& x);
+  // The two halves, so a caller can spread one layer over two ticks. With `rows` >= 0 only
+  // the first `rows` tokens are updated: enough for a last layer whose query token alone
+  // is read, and exact for it, since everything after attention works row by row.
+  void forward_attention(MatrixRM& x, Eigen::Index rows = -1);
+  void forward_feed_forward(MatrixRM& x, Eigen::Index rows = -1);
 
  private:
   SelfAttention attention_;

@@ -60,11 +60,13 @@ void WindowEncoder::run_stages(int first, int last, const nn::MatrixRM& frames) 
       tokens_ += positions_;
       continue;
     }
-    auto& layer = layers_[static_cast<std::size_t>((stage - 1) / 2)];
+    const auto index = static_cast<std::size_t>((stage - 1) / 2);
+    // Only the query token's output is read after the last layer: compute just that row.
+    const Eigen::Index rows = index + 1 == layers_.size() ? 1 : -1;
     if ((stage - 1) % 2 == 0)
-      layer.forward_attention(tokens_);
+      layers_[index].forward_attention(tokens_, rows);
     else
-      layer.forward_feed_forward(tokens_);
+      layers_[index].forward_feed_forward(tokens_, rows);
   }
 }
 
