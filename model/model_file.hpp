@@ -26,7 +26,8 @@ struct ModelFile {
   double rate_hz = 30.0;
   std::string data_hash;
   // Which velocity features it was trained on (metadata "velocity_source"; absent: world).
-  // Only world models run on the live pipeline; normalised ones are the model card's ablation.
+  // replay computes features to match; eval refuses data that does not match. Normalised
+  // models are the model card's ablation; a live daemon must refuse them.
   VelocitySource velocity_source = VelocitySource::world;
   SafetensorsFile weights;
 
