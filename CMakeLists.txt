@@ -11,6 +11,16 @@ option(SPARSEBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPARSEBODY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SPARSEBODY_SANITIZERS "Build for the sanitizers (skips tests that replace the allocator)" OFF)
 
+# Eigen picks its vector kernels at compile time: x86-64's baseline is SSE2 only, about half
+# the speed of AVX2+FMA on the network's products. x86-64-v3 (AVX2, FMA: Intel Haswell and
+# AMD Excavator, 2013-15, or later) is the default; "native" targets the building machine,
+# an empty value the compiler's baseline. Every target gets it, so that Eigen's types have
+# one layout across the program.
+set(SPARSEBODY_X86_LEVEL "x86-64-v3" CACHE STRING "-march for x86-64 builds (empty: compiler default)")
+if(SPARSEBODY_X86_LEVEL AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  add_compile_options(-march=${SPARSEBODY_X86_LEVEL})
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 

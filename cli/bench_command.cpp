@@ -24,13 +24,35 @@ struct BenchOptions {
 
 struct Latency {
   double p50_ms = 0, p99_ms = 0, mean_ms = 0;
+  double stream_start_ms = 0;  // a stream's first tick: LSTM warm-up, first embedding inline
 };
+
+double elapsed_ms(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Median over several streams of the first tick's latency (not in the per-tick figures,
+// which skip each run's first 50 ticks as the PyTorch side does).
+double stream_start_latency(BodyEstimator& est, const FeatureFrame& first) {
+  std::vector<double> ms;
+  BodyPose pose;
+  for (int k = 0; k < 21; ++k) {
+    est.reset();
+    const auto t0 = std::chrono::steady_clock::now();
+    est.push(first, Vec3(0, 1.6, 0), true, pose);
+    ms.push_back(elapsed_ms(t0));
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
 
 Latency measure(BodyEstimator& est, int frames) {
   Random rng(1);
   std::vector<FeatureFrame> x(static_cast<std::size_t>(frames));
   for (auto& f : x)
     for (auto& v : f) v = static_cast<float>(0.3 * rng.normal());
+  Latency l;
+  l.stream_start_ms = stream_start_latency(est, x[0]);
   std::vector<double> ms;
   ms.reserve(x.size());
   BodyPose pose;
@@ -38,11 +60,10 @@ Latency measure(BodyEstimator& est, int frames) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     est.push(x[i], Vec3(0, 1.6, 0), true, pose);
-    const auto t1 = std::chrono::steady_clock::now();
-    if (i >= 50) ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    const double t = elapsed_ms(t0);
+    if (i >= 50) ms.push_back(t);
   }
   std::sort(ms.begin(), ms.end());
-  Latency l;
   l.p50_ms = ms[ms.size() / 2];
   l.p99_ms = ms[static_cast<std::size_t>(0.99 * static_cast<double>(ms.size() - 1))];
   for (double v : ms) l.mean_ms += v / static_cast<double>(ms.size());
@@ -81,7 +102,8 @@ int run_bench(const BenchOptions& o) {
     nlohmann::json r = {{"cadence", k > 0 ? nlohmann::json(k) : nlohmann::json(nullptr)},
                         {"cpp_p50_ms", l.p50_ms},
                         {"cpp_p99_ms", l.p99_ms},
-                        {"cpp_mean_ms", l.mean_ms}};
+                        {"cpp_mean_ms", l.mean_ms},
+                        {"cpp_stream_start_ms", l.stream_start_ms}};
     if (!o.no_torch && o.model != "ik") {
       const auto t = torch_latency(path, std::min(o.frames, 2000), k);
       if (t.is_object()) {
@@ -104,7 +126,8 @@ int run_bench(const BenchOptions& o) {
   std::cout << "sparsebody bench: " << o.model << ", " << o.frames << " ticks, 1 thread\n";
   for (const auto& [label, k] : runs) {
     const auto& r = out[label];
-    std::cout << fmt::format("  {:<12} cadence {:>2}: C++ p50 {:.4f} ms, p99 {:.4f} ms", label, k,
+    const std::string schedule = k > 0 ? fmt::format("cadence {:>2}", k) : "no embedding";
+    std::cout << fmt::format("  {:<12} {}: C++ p50 {:.4f} ms, p99 {:.4f} ms", label, schedule,
                              r["cpp_p50_ms"].get<double>(), r["cpp_p99_ms"].get<double>());
     if (r.contains("torch_p50_ms"))
       std::cout << fmt::format(
@@ -113,7 +136,8 @@ int run_bench(const BenchOptions& o) {
           r["torch_p50_ms"].get<double>(), r["torch_p99_ms"].get<double>(),
           r["speedup_p50"].get<double>(), r["speedup_p99"].get<double>(),
           r["speedup_mean"].get<double>());
-    std::cout << "\n";
+    std::cout << fmt::format("\n  {:<12} a stream's first tick (warm-up, embedding inline): {:.4f} ms\n",
+                             "", r["cpp_stream_start_ms"].get<double>());
   }
   return 0;
 }

@@ -193,15 +193,14 @@ const Vector& Lstm::step(const Eigen::Ref<const Vector>& x) {
     }
     l.gates.noalias() += l.w_hh * l.h;
     l.gates += l.bias;
-    const auto sigmoid = [](float v) { return 1.0f / (1.0f + std::exp(-v)); };
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const float i = sigmoid(l.gates[j]);
-      const float f = sigmoid(l.gates[n + j]);
-      const float g = std::tanh(l.gates[2 * n + j]);
-      const float o = sigmoid(l.gates[3 * n + j]);
-      l.c[j] = f * l.c[j] + i * g;
-      l.h[j] = o * std::tanh(l.c[j]);
-    }
+    // PyTorch's gate order: input, forget, cell, output. Eigen's vectorised logistic and
+    // tanh (rational approximations, well inside the parity tolerance).
+    auto g = l.gates.array();
+    g.head(2 * n) = g.head(2 * n).logistic();
+    g.segment(2 * n, n) = g.segment(2 * n, n).tanh();
+    g.tail(n) = g.tail(n).logistic();
+    l.c.array() = g.segment(n, n) * l.c.array() + g.head(n) * g.segment(2 * n, n);
+    l.h.array() = g.tail(n) * l.c.array().tanh();
   }
   return layers_.back().h;
 }

@@ -89,6 +89,14 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
                  std::string("'") + f.key + "' = " + std::to_string(v) + " is out of range");
     *f.value = static_cast<int>(v);
   }
+  if (j.contains("lstm_warm_up")) {
+    if (!j["lstm_warm_up"].is_number_integer())
+      return bad("architecture", "'lstm_warm_up' is not an integer");
+    const auto v = j["lstm_warm_up"].get<std::int64_t>();
+    if (v < 0 || v > 240)
+      return bad("architecture", "'lstm_warm_up' = " + std::to_string(v) + " is out of range");
+    a.lstm_warm_up = static_cast<int>(v);
+  }
   if (a.d_model % a.heads != 0) return bad("architecture", "d_model must be a multiple of heads");
   if (a.ap_d_model % a.ap_heads != 0)
     return bad("architecture", "ap_d_model must be a multiple of ap_heads");

@@ -17,6 +17,9 @@ struct Architecture {
   int window = 60;  // sparse encoder window
   int d_model = 64, heads = 4, ff = 128, encoder_layers = 2;
   int me_mapped = 64, lstm_hidden = 128, lstm_layers = 3, me_cadence = 5;
+  // Ticks the LSTM runs on a stream's first tick before that tick itself (optional key;
+  // files written before it existed have none).
+  int lstm_warm_up = 0;
   int ap_window = 40, ap_d_model = 256, ap_heads = 8, ap_ff = 512, ap_layers = 3;
 };
 

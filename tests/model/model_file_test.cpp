@@ -87,5 +87,25 @@ TEST(ModelFile, RefusesWrongShapesAndMissingTensors) {
   EXPECT_NE(error_of(b).find("'sequence.head.bias' is missing"), std::string::npos);
 }
 
+Result<ModelFile> parsed(std::vector<std::uint8_t> b) {
+  auto f = SafetensorsFile::parse(std::move(b), "m.safetensors");
+  if (!f) return f.error();
+  return parse_model_file(std::move(f.value()));
+}
+
+TEST(ModelFile, ReadsTheLstmWarmUpAndDefaultsItForOlderFiles) {
+  auto m = parsed(bytes());
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m.value().arch.lstm_warm_up, 15);
+  auto b = bytes();  // a file written before the key existed
+  replace_in_header(b, "lstm_warm_up", "lstm_warm_uq");
+  m = parsed(b);
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_EQ(m.value().arch.lstm_warm_up, 0);
+  b = bytes();
+  replace_in_header(b, "\\\"lstm_warm_up\\\": 15", "\\\"lstm_warm_up\\\": -5");
+  EXPECT_NE(error_of(b).find("'lstm_warm_up' = -5 is out of range"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace sparsebody

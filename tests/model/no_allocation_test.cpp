@@ -1,5 +1,6 @@
 // A tick of the embedded model (feature window, network, 6D decoding, FK, anchoring)
-// allocates nothing, for every network, at its default cadence and at every tick.
+// allocates nothing, for every network, at its default cadence and at every tick, nor does
+// a stream's restart.
 #include <gtest/gtest.h>
 
 #include "../support/counting_allocator.hpp"
@@ -21,6 +22,7 @@ TEST(ModelRealTime, NoHeapAllocationPerTick) {
       for (int warm = 0; warm < 3; ++warm) est.value().push(x, Vec3(0, 1.6, 0), true, pose);
       const long before = testing::allocations();
       for (int t = 0; t < 200; ++t) {
+        if (t == 100) est.value().reset();  // a new stream: the LSTM warm-up runs
         x[static_cast<std::size_t>(t % 54)] = 0.01f * static_cast<float>(t);
         est.value().push(x, Vec3(0, 1.6, 0), true, pose);
       }

@@ -38,6 +38,9 @@ def main(argv=None):
                 x = torch.from_numpy(feats[i:i + 1])[None]
                 if enc is not None and i % cadence == 0:
                     me = enc(torch.from_numpy(causal_windows(feats, [i], arch["window"])))[None]
+                if i == 0 and arch.get("lstm_warm_up", 0) > 0:  # untimed: i < 50
+                    w = arch["lstm_warm_up"]
+                    _, state = seq(x.expand(1, w, -1), None if me is None else me.expand(1, w, -1))
                 out, state = seq(x, me, state)
                 times.append(time.perf_counter() - t0)
         else:

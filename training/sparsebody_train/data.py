@@ -68,15 +68,17 @@ class WindowSampler:
         idx = np.maximum(t[:, None] + offs[None, :], start[:, None])
         return idx, clips
 
-    def sequences(self, n, length, stream_start_fraction=0.0):
-        """Windows of `length` ticks. A `stream_start_fraction` of them begin at their clip's
-        first tick, where the runtime's LSTM state starts too; returns which ones do."""
+    def sequences(self, n, length, stream_start_fraction=0.0, lead_in=0):
+        """Windows of `length` ticks. A `stream_start_fraction` of them begin where their
+        clip (a stream) begins, `lead_in` ticks early with the clip's first tick repeated
+        (the runtime's LSTM warm-up); returns which ones do."""
         clips = self._pick(n, length)
         start = self.data.clip_start[clips]
         first = start + (self.rng.random(n) * (self.data.clip_length[clips] - length + 1)).astype(np.int64)
         at_start = self.rng.random(n) < stream_start_fraction
-        first = np.where(at_start, start, first)
-        return first[:, None] + np.arange(length)[None, :], clips, at_start
+        first = np.where(at_start, start - lead_in, first)
+        idx = np.maximum(first[:, None] + np.arange(length)[None, :], start[:, None])
+        return idx, clips, at_start
 
 
 def causal_window_indices(start, length, t, window=WINDOW):

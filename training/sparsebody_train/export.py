@@ -84,9 +84,10 @@ def predict(kind, parts, arch, features):
     for m in parts.values():
         m.eval()
     if kind == "sparsebody":
-        return predict_sparsebody(parts["encoder"], parts["sequence"], features, arch["me_cadence"], arch["window"])
+        return predict_sparsebody(parts["encoder"], parts["sequence"], features, arch["me_cadence"],
+                                  arch["window"], arch.get("lstm_warm_up", 0))
     if kind == "lstm":
-        return predict_lstm(parts["sequence"], features)
+        return predict_lstm(parts["sequence"], features, arch.get("lstm_warm_up", 0))
     return predict_avatarposer(parts["avatarposer"], features, arch["ap_window"])
 
 

@@ -28,21 +28,28 @@ def embedding_source_ticks(n, cadence):
     return cadence * np.maximum(0, (j + 1 - cadence) // cadence)
 
 
+def with_warm_up(a, warm_up):
+    """The stream's first tick repeated `warm_up` times in front: what the LSTM runs on
+    before the stream's first tick (model/body_estimator.hpp)."""
+    return np.concatenate([np.repeat(a[:1], warm_up, axis=0), a]) if warm_up > 0 else a
+
+
 @torch.no_grad()
-def predict_sparsebody(encoder, sequence, features, cadence, window=60):
+def predict_sparsebody(encoder, sequence, features, cadence, window=60, warm_up=0):
     f = np.array(features, dtype=np.float32)
     source = embedding_source_ticks(len(f), cadence)
     ticks, which = np.unique(source, return_inverse=True)
     z = encoder(torch.from_numpy(causal_windows(f, ticks, window))).numpy()
-    me = z[which]
-    pred, _ = sequence(torch.from_numpy(f)[None], torch.from_numpy(me)[None])
-    return pred[0].numpy()
+    me = with_warm_up(z[which], warm_up)
+    pred, _ = sequence(torch.from_numpy(with_warm_up(f, warm_up))[None], torch.from_numpy(me)[None])
+    return pred[0, warm_up:].numpy()
 
 
 @torch.no_grad()
-def predict_lstm(sequence, features):
-    pred, _ = sequence(torch.from_numpy(np.array(features, dtype=np.float32))[None])
-    return pred[0].numpy()
+def predict_lstm(sequence, features, warm_up=0):
+    f = with_warm_up(np.array(features, dtype=np.float32), warm_up)
+    pred, _ = sequence(torch.from_numpy(f)[None])
+    return pred[0, warm_up:].numpy()
 
 
 @torch.no_grad()

@@ -11,18 +11,20 @@ def fk_from_6d(pose6d, skeleton):
     return joints
 
 
-def r6d_norm(pred, true):
-    """Mean over frames and joints of the L2 norm of the 6D difference."""
-    d = (pred - true).reshape(*pred.shape[:-1], JOINTS, 6)
-    return d.norm(dim=-1).mean()
-
-
-def sequence_losses(pred6d, true6d, skeleton, velocity_weight=1.0):
+def sequence_losses(pred6d, true6d, skeleton, velocity_weight=1.0, scored=None):
+    """pred6d, true6d [B, T, 132]; `scored` [B, T] (bool) says which ticks the loss covers
+    (all when None); a velocity counts where its tick and the one before are scored."""
+    if scored is None:
+        scored = torch.ones(pred6d.shape[:2], dtype=torch.bool, device=pred6d.device)
+    w = scored.float()
+    wv = w[:, 1:] * w[:, :-1]
     pj = fk_from_6d(pred6d, skeleton)
     tj = fk_from_6d(true6d, skeleton)
-    rot = r6d_norm(pred6d, true6d)
-    mpjpe = (pj - tj).norm(dim=-1).mean()
-    vel = ((pj[:, 1:] - pj[:, :-1]) - (tj[:, 1:] - tj[:, :-1])).norm(dim=-1).mean()
+    d6 = (pred6d - true6d).reshape(*pred6d.shape[:-1], JOINTS, 6).norm(dim=-1).mean(dim=-1)
+    rot = (d6 * w).sum() / w.sum()
+    mpjpe = ((pj - tj).norm(dim=-1).mean(dim=-1) * w).sum() / w.sum()
+    dv = ((pj[:, 1:] - pj[:, :-1]) - (tj[:, 1:] - tj[:, :-1])).norm(dim=-1).mean(dim=-1)
+    vel = (dv * wv).sum() / wv.sum().clamp(min=1.0)
     total = rot + mpjpe + velocity_weight * vel
     return total, {"r6d": rot.item(), "mpjpe_m": mpjpe.item(), "mpjve_m_per_frame": vel.item()}
 

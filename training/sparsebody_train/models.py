@@ -16,6 +16,9 @@ DEFAULT_ARCH = {
     "dropout": 0.1,
     "me_mapped": 64, "lstm_hidden": 128, "lstm_layers": 3, "lstm_dropout": 0.2,
     "me_cadence": 3,
+    # At a stream's start the LSTM first runs this many ticks on a copy of the first tick
+    # (the encoder's window is padded the same way), so it does not start cold.
+    "lstm_warm_up": 15,
     "ap_window": 40, "ap_d_model": 256, "ap_heads": 8, "ap_ff": 512, "ap_layers": 3,
 }
 

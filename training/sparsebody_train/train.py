@@ -211,6 +211,8 @@ def main(argv=None):
                         "about 2-3x faster than two for these small networks")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--no-velocity-loss", action="store_true", help="ablation: drop the MPJVE term")
+    p.add_argument("--lstm-warm-up", type=int, default=DEFAULT_ARCH["lstm_warm_up"],
+                   help="ticks of a stream's first tick the LSTMs run on before it (0: none)")
     args = p.parse_args(argv)
 
     torch.set_num_threads(args.threads)
@@ -227,7 +229,7 @@ def main(argv=None):
             sys.exit(f"train: unknown stage '{s}'; stages are {', '.join(STAGES)}")
 
     data = Dataset(args.data)
-    arch = dict(DEFAULT_ARCH)
+    arch = dict(DEFAULT_ARCH, lstm_warm_up=args.lstm_warm_up)
     # Atomically: the two processes of train-all.sh write the same file at start.
     info_path = os.path.join(args.out, "architecture.json")
     with open(f"{info_path}.{os.getpid()}", "w") as f:
@@ -306,24 +308,23 @@ def main(argv=None):
         emb = np.load(emb_path, mmap_mode="r") if use_me else None
         model = run.wrap(with_feature_norm(SequenceModel(arch, use_embedding=use_me), stats))
 
+        lead = arch["lstm_warm_up"]
+
         def seq_losses(idx, clips, at_start, model=model, emb=emb):
             x = to_tensor(data.features[idx]).to(dev)
             me = to_tensor(emb[idx]).to(dev) if emb is not None else None
             pred, _ = model(x, me)
             true = to_tensor(data.rot6d[idx]).to(dev)
-            # Windows that start where a stream starts are scored from their first tick (the
-            # runtime's LSTM starts from zero there too); the others after a burn-in.
-            total, parts = losses.sequence_losses(pred[:, BURN_IN:], true[:, BURN_IN:], skel(clips),
-                                                  velocity_weight)
-            s = torch.from_numpy(at_start).to(dev)
-            if bool(s.any()):
-                head, head_parts = losses.sequence_losses(pred[s, :BURN_IN], true[s, :BURN_IN],
-                                                          skel(clips[at_start]), velocity_weight)
-                total = total + head * float(s.float().mean()) * BURN_IN / SEQ_LENGTH
-            return total, parts
-        vb = fixed("seq", lambda: val.sequences(128, SEQ_LENGTH, STREAM_START_FRACTION))
+            # Mid-stream windows are scored after a burn-in, as the seed does; windows that
+            # start where a stream starts begin with the runtime's warm-up (the first tick
+            # repeated `lead` times, from a zero LSTM state) and are scored from the first
+            # real tick on, each tick weighted as much as any other.
+            first_scored = np.where(at_start, lead, BURN_IN)
+            scored = torch.from_numpy(np.arange(idx.shape[1])[None] >= first_scored[:, None]).to(dev)
+            return losses.sequence_losses(pred, true, skel(clips), velocity_weight, scored)
+        vb = fixed(f"seq{lead}", lambda: val.sequences(128, SEQ_LENGTH, STREAM_START_FRACTION, lead))
         Stage(run, name, args.out, model, minutes[name], args.resume).train(
-            lambda f=seq_losses: f(*train.sequences(BATCH[name], SEQ_LENGTH, STREAM_START_FRACTION)),
+            lambda f=seq_losses: f(*train.sequences(BATCH[name], SEQ_LENGTH, STREAM_START_FRACTION, lead)),
             lambda f=seq_losses: f(*vb))
 
     if "avatarposer" in stages:
