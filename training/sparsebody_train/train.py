@@ -215,6 +215,9 @@ def main(argv=None):
                    help="ticks of a stream's first tick the LSTMs run on before it (0: none)")
     args = p.parse_args(argv)
 
+    if not 0 <= args.lstm_warm_up <= SEQ_LENGTH // 2:
+        sys.exit(f"train: --lstm-warm-up must be 0..{SEQ_LENGTH // 2} ticks (training windows are "
+                 f"{SEQ_LENGTH}), not {args.lstm_warm_up}")
     torch.set_num_threads(args.threads)
     run = Run()
     torch.manual_seed(args.seed + run.rank)
