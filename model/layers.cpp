@@ -152,7 +152,10 @@ void EncoderLayer::forward_feed_forward(MatrixRM& x, Eigen::Index rows) {
   norm2_.forward_rows(x, rows);
 }
 
-Status Lstm::load(const ModelFile& f, const std::string& prefix, int in, int hidden, int layers) {
+Status Lstm::load(const ModelFile& f, const std::string& prefix, int in, int hidden, int layers,
+                  int warm_up) {
+  warm_up_ = warm_up;
+  cold_ = true;
   layers_.resize(static_cast<std::size_t>(layers));
   for (int k = 0; k < layers; ++k) {
     Layer& l = layers_[static_cast<std::size_t>(k)];
@@ -180,9 +183,18 @@ void Lstm::reset() {
     l.h.setZero();
     l.c.setZero();
   }
+  cold_ = true;
 }
 
 const Vector& Lstm::step(const Eigen::Ref<const Vector>& x) {
+  if (cold_) {
+    cold_ = false;
+    for (int t = 0; t < warm_up_; ++t) advance(x);
+  }
+  return advance(x);
+}
+
+const Vector& Lstm::advance(const Eigen::Ref<const Vector>& x) {
   for (std::size_t k = 0; k < layers_.size(); ++k) {
     Layer& l = layers_[k];
     const Eigen::Index n = l.h.size();

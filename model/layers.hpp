@@ -89,15 +89,22 @@ class EncoderLayer {
 };
 
 // nn.LSTM (batch_first, gate order i, f, g, o), stepped one input at a time, with its
-// state kept between steps.
+// state kept between steps. A stream's first step (after load or reset) first runs
+// `warm_up` steps on the same input from the zero state, as training does, so that the
+// stream's first tick is not predicted from a cold state.
 class Lstm {
  public:
-  Status load(const ModelFile& f, const std::string& prefix, int in, int hidden, int layers);
+  Status load(const ModelFile& f, const std::string& prefix, int in, int hidden, int layers,
+              int warm_up);
   void reset();
   // Returns the top layer's hidden state.
   const Vector& step(const Eigen::Ref<const Vector>& x);
 
  private:
+  const Vector& advance(const Eigen::Ref<const Vector>& x);
+
+  int warm_up_ = 0;
+  bool cold_ = true;
   struct Layer {
     MatrixRM w_ih, w_hh;
     Vector bias;

@@ -77,18 +77,11 @@ const nn::Vector& WindowEncoder::result() {
 
 namespace {
 
-// A stream's first tick: before it, the LSTM runs `ticks` times on that tick's input (as
-// training does), so that it does not predict from a cold state. Once per stream.
-void warm_up(nn::Lstm& lstm, const nn::Vector& first_input, int ticks) {
-  for (int t = 0; t < ticks; ++t) lstm.step(first_input);
-}
-
 class SparsebodyNetwork final : public PoseNetwork {
  public:
   Status load(const ModelFile& f) {
     const Architecture& a = f.arch;
     cadence_ = a.me_cadence;
-    warm_up_ = a.lstm_warm_up;
     window_ = a.window;
     if (auto s = encoder_.load(f, "encoder.encoder", static_cast<int>(kFeatureCount), a.window,
                                a.d_model, a.heads, a.ff, a.encoder_layers);
@@ -96,7 +89,7 @@ class SparsebodyNetwork final : public PoseNetwork {
       return s;
     if (auto s = mapper_.load(f, "sequence.me_mapper", a.d_model, a.me_mapped); !s) return s;
     if (auto s = lstm_.load(f, "sequence.lstm", a.me_mapped + static_cast<int>(kFeatureCount),
-                            a.lstm_hidden, a.lstm_layers);
+                            a.lstm_hidden, a.lstm_layers, a.lstm_warm_up);
         !s)
       return s;
     if (auto s = head_.load(f, "sequence.head", a.lstm_hidden, kPoseValues); !s) return s;
@@ -124,7 +117,6 @@ class SparsebodyNetwork final : public PoseNetwork {
     const FeatureFrame& x = window.newest();
     for (std::size_t k = 0; k < kFeatureCount; ++k)
       input_[mapped + static_cast<Eigen::Index>(k)] = x[k];
-    if (ticks_ == 1) warm_up(lstm_, input_, warm_up_);
     head_.forward(lstm_.step(input_), pose_);
     std::copy(pose_.data(), pose_.data() + kPoseValues, out.begin());
   }
@@ -157,7 +149,7 @@ class SparsebodyNetwork final : public PoseNetwork {
   nn::Lstm lstm_;
   nn::MatrixRM rows_;
   nn::Vector me_, input_, pose_;
-  int cadence_ = 1, window_ = 60, warm_up_ = 0;
+  int cadence_ = 1, window_ = 60;
   std::uint64_t ticks_ = 0;
   bool job_running_ = false;
 };
@@ -167,24 +159,18 @@ class LstmNetwork final : public PoseNetwork {
   Status load(const ModelFile& f) {
     const Architecture& a = f.arch;
     if (auto s = lstm_.load(f, "sequence.lstm", static_cast<int>(kFeatureCount), a.lstm_hidden,
-                            a.lstm_layers);
+                            a.lstm_layers, a.lstm_warm_up);
         !s)
       return s;
     if (auto s = head_.load(f, "sequence.head", a.lstm_hidden, kPoseValues); !s) return s;
     input_.resize(static_cast<Eigen::Index>(kFeatureCount));
     pose_.resize(kPoseValues);
-    warm_up_ = a.lstm_warm_up;
     return Ok{};
   }
-  void reset() override {
-    lstm_.reset();
-    started_ = false;
-  }
+  void reset() override { lstm_.reset(); }
   void step(const ModelWindow& window, PoseVector& out) override {
     const FeatureFrame& x = window.newest();
     for (std::size_t k = 0; k < kFeatureCount; ++k) input_[static_cast<Eigen::Index>(k)] = x[k];
-    if (!started_) warm_up(lstm_, input_, warm_up_);
-    started_ = true;
     head_.forward(lstm_.step(input_), pose_);
     std::copy(pose_.data(), pose_.data() + kPoseValues, out.begin());
   }
@@ -193,8 +179,6 @@ class LstmNetwork final : public PoseNetwork {
   nn::Lstm lstm_;
   nn::Linear head_;
   nn::Vector input_, pose_;
-  int warm_up_ = 0;
-  bool started_ = false;
 };
 
 class AvatarPoserNetwork final : public PoseNetwork {
