@@ -3,7 +3,8 @@
 #   bash scripts/train-all.sh BVH_DIR [WORK_DIR]
 # builds the tools, exports the dataset, trains the prior, the sparse encoder, the
 # embeddings, the sparsebody LSTM and both learnt baselines (each stage on a wall-clock
-# budget; TRAIN_MINUTES overrides, e.g. "prior=14,encoder=12,sparsebody=45,lstm=45,avatarposer=45"),
+# budget; TRAIN_MINUTES overrides, e.g. "prior=14,encoder=12,sparsebody=45,lstm=45,avatarposer=45";
+# TRAIN_SEED, default 1, seeds every stage),
 # exports the weight files into model/weights and evaluates every model on the validation
 # takes. Re-running resumes from the checkpoints in WORK_DIR.
 # Two single-threaded processes train side by side (ours; the two learnt baselines): on
@@ -13,6 +14,7 @@ cd "$(dirname "$0")/.."
 bvh=${1:?usage: train-all.sh BVH_DIR [WORK_DIR]}
 work=${2:-build/train}
 minutes=${TRAIN_MINUTES:-prior=14,encoder=12,sparsebody=45,lstm=45,avatarposer=45}
+seed=${TRAIN_SEED:-1}
 bash scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release -j"$(nproc)"
@@ -20,7 +22,7 @@ cli=./build/release/cli/sparsebody
 mkdir -p "$work"
 [ -f "$work/data.safetensors" ] || "$cli" dataset --bvh "$bvh" --out "$work/data.safetensors"
 train() {
-  (cd training && OMP_NUM_THREADS=1 /usr/bin/python3 -m sparsebody_train.train --threads 1 \
+  (cd training && OMP_NUM_THREADS=1 /usr/bin/python3 -m sparsebody_train.train --threads 1 --seed "$seed" \
      --data "../$work/data.safetensors" --out "../$work" --minutes "$minutes" --resume --stages "$1")
 }
 (train prior,encoder,embeddings,sparsebody 2>&1 | tee "$work/train_ours.log") &

@@ -57,6 +57,9 @@ class WindowSampler:
 
     def _pick(self, n, min_length):
         ok = self.data.clip_length[self.clips] >= min_length
+        if not ok.any():
+            raise ValueError(f"no clip is {min_length} ticks long, as windows of this length "
+                             f"need; add longer takes to the data")
         clips, w = self.clips[ok], self.weights[ok]
         return self.rng.choice(clips, size=n, p=w / w.sum())
 
@@ -69,17 +72,23 @@ class WindowSampler:
         return idx, clips
 
     def sequences(self, n, length, stream_start_fraction=0.0, lead_in=0):
-        """Windows of `length` ticks. A `stream_start_fraction` of them begin where their
-        clip (a stream) begins, `lead_in` ticks early with the clip's first tick repeated
-        (the runtime's LSTM warm-up); returns which ones do."""
-        clips = self._pick(n, length)
-        start = self.data.clip_start[clips]
-        first = start + (self.rng.random(n) * (self.data.clip_length[clips] - length + 1)).astype(np.int64)
+        """Windows of `length` ticks; returns (idx, clips, at_start, valid). Mid-stream
+        windows lie inside clips at least `length` long. A `stream_start_fraction` of them
+        instead begin where a clip (a stream) begins, `lead_in` ticks early with the clip's
+        first tick repeated (the runtime's LSTM warm-up). Those come from every clip, picked
+        uniformly since each clip has one start, short clips included: past a clip's end the
+        window repeats its last tick and `valid` is False there."""
         at_start = self.rng.random(n) < stream_start_fraction
+        clips = self.rng.choice(self.clips, size=n)
+        if not at_start.all():
+            clips[~at_start] = self._pick(int((~at_start).sum()), length)
+        start = self.data.clip_start[clips]
+        last = start + self.data.clip_length[clips] - 1
+        first = start + (self.rng.random(n) * (last - start + 2 - length)).astype(np.int64)
         first = np.where(at_start, start - lead_in, first)
-        idx = np.maximum(first[:, None] + np.arange(length)[None, :], start[:, None])
-        return idx, clips, at_start
-
+        raw = first[:, None] + np.arange(length)[None, :]
+        idx = np.clip(raw, start[:, None], last[:, None])
+        return idx, clips, at_start, raw <= last[:, None]
 
 def causal_window_indices(start, length, t, window=WINDOW):
     """Indices of the causal window ending at absolute frame t of a clip."""

@@ -31,8 +31,8 @@ DEFAULT_MINUTES = {"prior": 14, "encoder": 12, "embeddings": 0, "sparsebody": 45
 BATCH = {"prior": 64, "encoder": 64, "sparsebody": 32, "lstm": 32, "avatarposer": 64}
 LR = {"prior": 1e-3, "encoder": 1e-3, "sparsebody": 2e-3, "lstm": 2e-3, "avatarposer": 1e-3}
 SEQ_LENGTH = 90   # LSTM training windows (3 s at 30 Hz)
-BURN_IN = 15      # frames before the loss applies, as the seed does ...
-STREAM_START_FRACTION = 0.3  # ... except in windows that start where a clip (stream) starts
+BURN_IN = 15      # frames before the loss applies, as the seed does, except in windows that
+                  # start where a clip (a stream) starts: see stream_start_fraction
 
 
 class Run:
@@ -194,6 +194,19 @@ def feature_statistics(data, clips):
     return mean.astype(np.float32), std.astype(np.float32)
 
 
+def stream_start_fraction(data, clips, length, lead):
+    """Share of the LSTM training windows that begin at a stream's start. Evaluation runs
+    every clip as a stream of its own from its first tick, and most ticks of short clips sit
+    near it (61 % of Bandai's within 3 s), so stream-start windows get the share that makes
+    the ticks they score (a clip's first `length - lead`) as common in training as such ticks
+    are in the data; mid-stream windows score the rest after their burn-in."""
+    n = data.clip_length[clips]
+    reach = length - lead
+    share = np.minimum(n, reach).sum() / n.sum()
+    per_start, per_mid = np.minimum(n, reach).mean(), length - BURN_IN
+    return float(share * per_mid / (per_start * (1 - share) + share * per_mid))
+
+
 def with_feature_norm(model, stats):
     unwrap(model).feature_norm.set(*stats)
     return model
@@ -263,7 +276,7 @@ def main(argv=None):
         prior = run.wrap(MotionPrior(arch))
 
         def prior_batch(sampler, n):
-            idx, clips, _ = sampler.sequences(n, arch["window"])
+            idx, clips, _, _ = sampler.sequences(n, arch["window"])
             m = to_tensor(data.motion(idx)).to(dev)
             rec, _ = prior(m)
             return losses.motion_losses(rec, m, skel(clips))
@@ -312,8 +325,10 @@ def main(argv=None):
         model = run.wrap(with_feature_norm(SequenceModel(arch, use_embedding=use_me), stats))
 
         lead = arch["lstm_warm_up"]
+        at_start_share = stream_start_fraction(data, train.clips, SEQ_LENGTH, lead)
+        run.log(f"[{name}] {at_start_share:.0%} of the windows start at a stream's start")
 
-        def seq_losses(idx, clips, at_start, model=model, emb=emb):
+        def seq_losses(idx, clips, at_start, valid, model=model, emb=emb):
             x = to_tensor(data.features[idx]).to(dev)
             me = to_tensor(emb[idx]).to(dev) if emb is not None else None
             pred, _ = model(x, me)
@@ -321,13 +336,13 @@ def main(argv=None):
             # Mid-stream windows are scored after a burn-in, as the seed does; windows that
             # start where a stream starts begin with the runtime's warm-up (the first tick
             # repeated `lead` times, from a zero LSTM state) and are scored from the first
-            # real tick on, each tick weighted as much as any other.
+            # real tick on (up to the end of a short clip), each tick weighted as any other.
             first_scored = np.where(at_start, lead, BURN_IN)
-            scored = torch.from_numpy(np.arange(idx.shape[1])[None] >= first_scored[:, None]).to(dev)
+            scored = torch.from_numpy(valid & (np.arange(idx.shape[1])[None] >= first_scored[:, None])).to(dev)
             return losses.sequence_losses(pred, true, skel(clips), velocity_weight, scored)
-        vb = fixed(f"seq{lead}", lambda: val.sequences(128, SEQ_LENGTH, STREAM_START_FRACTION, lead))
+        vb = fixed(f"seq{lead}", lambda: val.sequences(128, SEQ_LENGTH, at_start_share, lead))
         Stage(run, name, args.out, model, minutes[name], args.resume).train(
-            lambda f=seq_losses: f(*train.sequences(BATCH[name], SEQ_LENGTH, STREAM_START_FRACTION, lead)),
+            lambda f=seq_losses, p=at_start_share: f(*train.sequences(BATCH[name], SEQ_LENGTH, p, lead)),
             lambda f=seq_losses: f(*vb))
 
     if "avatarposer" in stages:
