@@ -90,6 +90,7 @@ class WindowSampler:
         idx = np.clip(raw, start[:, None], last[:, None])
         return idx, clips, at_start, raw <= last[:, None]
 
+
 def causal_window_indices(start, length, t, window=WINDOW):
     """Indices of the causal window ending at absolute frame t of a clip."""
     return np.maximum(np.arange(t - window + 1, t + 1), start)
