@@ -64,6 +64,7 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
     const char* key;
     int* value;
     int lo, hi;
+    bool required = true;  // an optional key left out keeps the Architecture's default
   };
   Architecture& a = m.arch;
   const Field fields[] = {{"window", &a.window, 2, 512},
@@ -75,12 +76,14 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
                           {"lstm_hidden", &a.lstm_hidden, 1, 4096},
                           {"lstm_layers", &a.lstm_layers, 1, 16},
                           {"me_cadence", &a.me_cadence, 1, 1000},
+                          {"lstm_warm_up", &a.lstm_warm_up, 0, 240, false},
                           {"ap_window", &a.ap_window, 1, 512},
                           {"ap_d_model", &a.ap_d_model, 2, 4096},
                           {"ap_heads", &a.ap_heads, 1, 64},
                           {"ap_ff", &a.ap_ff, 1, 16384},
                           {"ap_layers", &a.ap_layers, 1, 64}};
   for (const Field& f : fields) {
+    if (!j.contains(f.key) && !f.required) continue;
     if (!j.contains(f.key) || !j[f.key].is_number_integer())
       return bad("architecture", std::string("lacks the integer '") + f.key + "'");
     const auto v = j[f.key].get<std::int64_t>();
@@ -88,14 +91,6 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
       return bad("architecture",
                  std::string("'") + f.key + "' = " + std::to_string(v) + " is out of range");
     *f.value = static_cast<int>(v);
-  }
-  if (j.contains("lstm_warm_up")) {
-    if (!j["lstm_warm_up"].is_number_integer())
-      return bad("architecture", "'lstm_warm_up' is not an integer");
-    const auto v = j["lstm_warm_up"].get<std::int64_t>();
-    if (v < 0 || v > 240)
-      return bad("architecture", "'lstm_warm_up' = " + std::to_string(v) + " is out of range");
-    a.lstm_warm_up = static_cast<int>(v);
   }
   if (a.d_model % a.heads != 0) return bad("architecture", "d_model must be a multiple of heads");
   if (a.ap_d_model % a.ap_heads != 0)

@@ -82,9 +82,9 @@ class WindowSampler:
         clips = self.rng.choice(self.clips, size=n)
         if not at_start.all():
             clips[~at_start] = self._pick(int((~at_start).sum()), length)
-        start = self.data.clip_start[clips]
-        last = start + self.data.clip_length[clips] - 1
-        first = start + (self.rng.random(n) * (last - start + 2 - length)).astype(np.int64)
+        start, ticks = self.data.clip_start[clips], self.data.clip_length[clips]
+        last = start + ticks - 1
+        first = start + (self.rng.random(n) * (ticks - length + 1)).astype(np.int64)
         first = np.where(at_start, start - lead_in, first)
         raw = first[:, None] + np.arange(length)[None, :]
         idx = np.clip(raw, start[:, None], last[:, None])

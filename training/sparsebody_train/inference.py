@@ -30,7 +30,7 @@ def embedding_source_ticks(n, cadence):
 
 def with_warm_up(a, warm_up):
     """The stream's first tick repeated `warm_up` times in front: what the LSTM runs on
-    before the stream's first tick (model/body_estimator.hpp)."""
+    before the stream's first tick (nn::Lstm in model/layers.hpp)."""
     return np.concatenate([np.repeat(a[:1], warm_up, axis=0), a]) if warm_up > 0 else a
 
 
