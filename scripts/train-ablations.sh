@@ -3,18 +3,22 @@
 # the same budget as a reference run of the default settings:
 #   bash scripts/train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]
 # WORK_DIR is train-all.sh's (its dataset, prior, sparse encoder and embeddings are reused).
-# ABLATIONS, comma-separated, run one after another (default: all three):
+# ABLATIONS, comma-separated, run one after another (default: all four):
 #   reference            the default settings at the ablation budget
 #   no-velocity-loss     without the MPJVE term of the loss
 #   normalised-velocity  velocity features from the normalised positions (its own dataset
 #                        export and sparse encoder; the prior does not see features)
-# Budgets: ABLATION_MINUTES (default "encoder=12,sparsebody=20"). Each run ends with
+#   encoder-tuning       the second training phase (sparsebody_tune) with the encoder trained
+#                        too, end to end, from WORK_DIR's first phase; compare with
+#                        train-all.sh's own sparsebody_tune (WORK_DIR/eval.json)
+# Budgets: ABLATION_MINUTES (default "encoder=12,sparsebody=20"; sparsebody_tune keeps
+# train-all.sh's 15). Each run ends with
 # WORK_DIR/ablations/NAME/eval.json, from the C++ evaluation on the validation takes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bvh=${1:?usage: train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]}
 work=$(realpath "${2:-build/train}")
-ablations=${3:-reference,no-velocity-loss,normalised-velocity}
+ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning}
 minutes=${ABLATION_MINUTES:-encoder=12,sparsebody=20}
 cli=${SPARSEBODY_CLI:-./build/release/cli/sparsebody}
 [ -x "$cli" ] || { cmake --preset release && cmake --build --preset release -j"$(nproc)"; }
@@ -58,6 +62,11 @@ print(" ".join(args + (["--no-yaw"] if m.get("random_yaw") == "false" else [])))
         "$cli" dataset --bvh "$bvh" --out "$data" --velocity-from normalised "${same[@]}"
       fi
       train "$dir" "$data" encoder,embeddings,sparsebody
+      ;;
+    encoder-tuning)
+      [ -e "$work/sparsebody.ckpt" ] || { echo "train-ablations: $work/sparsebody.ckpt is missing; run scripts/train-all.sh first" >&2; exit 1; }
+      cp -n "$work/encoder.ckpt" "$work/embeddings.npy" "$work/sparsebody.ckpt" "$dir/"
+      train "$dir" "$work/data.safetensors" sparsebody_tune --tune-encoder
       ;;
     *)
       echo "train-ablations: unknown ablation '$name'" >&2

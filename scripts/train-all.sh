@@ -2,18 +2,21 @@
 # Retrains everything from a BVH folder, on this machine's CPUs:
 #   bash scripts/train-all.sh BVH_DIR [WORK_DIR]
 # builds the tools, exports the dataset, trains the prior, the sparse encoder, the
-# embeddings, the sparsebody LSTM and both learnt baselines (each stage on a wall-clock
-# budget; TRAIN_MINUTES overrides, e.g. "prior=14,encoder=12,sparsebody=45,lstm=45,avatarposer=45";
-# TRAIN_SEED, default 1, seeds every stage),
-# exports the weight files into model/weights and evaluates every model on the validation
-# takes. Re-running resumes from the checkpoints in WORK_DIR.
-# Two single-threaded processes train side by side (ours; the two learnt baselines): on
-# these small networks one PyTorch thread per core is 2-3x faster than two threads in one.
+# embeddings, the sparsebody LSTM and both learnt baselines, each learnt model in two phases
+# (the *_tune stages restart it at a low learning rate, the same minutes for every model);
+# each stage on a wall-clock budget: TRAIN_MINUTES overrides, e.g. "prior=14,encoder=12,
+# sparsebody=45,sparsebody_tune=15,lstm=45,lstm_tune=15,avatarposer=45,avatarposer_tune=15";
+# TRAIN_SEED, default 1, seeds every stage. Then it exports the weight files into
+# model/weights and evaluates every model on the validation takes. Re-running resumes from
+# the checkpoints in WORK_DIR.
+# Two single-threaded processes train side by side, about 105 minutes each (ours, then
+# lstm_tune; lstm, then AvatarPoser): on these small networks one PyTorch thread per core is
+# 2-3x faster than two threads in one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bvh=${1:?usage: train-all.sh BVH_DIR [WORK_DIR]}
 work=${2:-build/train}
-minutes=${TRAIN_MINUTES:-prior=14,encoder=12,sparsebody=45,lstm=45,avatarposer=45}
+minutes=${TRAIN_MINUTES:-prior=14,encoder=12,sparsebody=45,sparsebody_tune=15,lstm=45,lstm_tune=15,avatarposer=45,avatarposer_tune=15}
 seed=${TRAIN_SEED:-1}
 bash scripts/install-deps.sh
 cmake --preset release
@@ -25,12 +28,14 @@ train() {
   (cd training && OMP_NUM_THREADS=1 /usr/bin/python3 -m sparsebody_train.train --threads 1 --seed "$seed" \
      --data "../$work/data.safetensors" --out "../$work" --minutes "$minutes" --resume --stages "$1")
 }
-(train prior,encoder,embeddings,sparsebody 2>&1 | tee "$work/train_ours.log") &
+(train prior,encoder,embeddings,sparsebody,sparsebody_tune 2>&1 | tee "$work/train_ours.log") &
 ours=$!
-(train lstm,avatarposer 2>&1 | tee "$work/train_baselines.log") &
-baselines=$!
+train lstm 2>&1 | tee "$work/train_lstm.log"
+(train avatarposer,avatarposer_tune 2>&1 | tee "$work/train_avatarposer.log") &
+avatarposer=$!
 wait "$ours"
-wait "$baselines"
+train lstm_tune 2>&1 | tee -a "$work/train_lstm.log"  # on the core ours had; lstm is done
+wait "$avatarposer"
 (cd training && /usr/bin/python3 -m sparsebody_train.export --train "../$work" --out ../model/weights)
 SPARSEBODY_MODEL_DIR=model/weights "$cli" eval --data "$work/data.safetensors" --json > "$work/eval.json"
 SPARSEBODY_MODEL_DIR=model/weights "$cli" eval --data "$work/data.safetensors"

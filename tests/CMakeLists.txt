@@ -44,7 +44,7 @@ target_compile_definitions(model_tests PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_
 add_test(NAME training_smoke
   COMMAND bash ${PROJECT_SOURCE_DIR}/training/smoke_test.sh $<TARGET_FILE:sparsebody>)
 set_tests_properties(training_smoke PROPERTIES TIMEOUT 900)
-# Its unit tests (training-window sampling).
+# Its unit tests (training-window sampling, motion embeddings).
 add_test(NAME training_units
   COMMAND /usr/bin/python3 -m unittest discover -s tests -t .
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/training)

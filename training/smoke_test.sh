@@ -15,11 +15,12 @@ done
 "$cli" dataset --bvh "$work/bvh" --out "$work/data.safetensors" --augmentations 1 --validation-fraction 0.5
 cd "$here"
 /usr/bin/python3 -m sparsebody_train.train --data "$work/data.safetensors" --out "$work/train" \
-  --minutes prior=0.05,encoder=0.05,sparsebody=0.05,lstm=0.05,avatarposer=0.05
+  --minutes prior=0.05,encoder=0.05,sparsebody=0.05,sparsebody_tune=0.05,lstm=0.05,lstm_tune=0.05,avatarposer=0.05,avatarposer_tune=0.05
 /usr/bin/python3 -m sparsebody_train.train --data "$work/data.safetensors" --out "$work/train" \
   --stages lstm --minutes lstm=0.08 --resume
 /usr/bin/python3 -m sparsebody_train.export --train "$work/train" --out "$work/weights"
 test -s "$work/train/lstm_loss.csv"
+test -s "$work/train/sparsebody_tune_loss.csv"
 for m in sparsebody lstm avatarposer; do
   "$cli" model-info --model "$work/weights/$m.safetensors"
 done
@@ -41,9 +42,9 @@ for name in ("sparsebody", "lstm", "avatarposer"):
 PY
 # The ablation script runs every ablation end to end on the same tiny data.
 ln -s "$work/data.safetensors" "$work/train/data.safetensors"
-SPARSEBODY_CLI="$cli" ABLATION_MINUTES=encoder=0.03,sparsebody=0.03 \
+SPARSEBODY_CLI="$cli" ABLATION_MINUTES=encoder=0.03,sparsebody=0.03,sparsebody_tune=0.03 \
   bash "$here/../scripts/train-ablations.sh" "$work/bvh" "$work/train"
-for a in reference no-velocity-loss normalised-velocity; do
+for a in reference no-velocity-loss normalised-velocity encoder-tuning; do
   grep -q mpjpe_cm "$work/train/ablations/$a/eval.json"
 done
 grep -q '"velocity_source": "normalised"' "$work/train/ablations/normalised-velocity/architecture.json"

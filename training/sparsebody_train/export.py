@@ -99,13 +99,18 @@ def export_trained(train_dir, out_dir):
                    "lstm": {"sequence": "lstm"}, "avatarposer": {"avatarposer": "avatarposer"}}
     for kind in MODELS:
         parts = build(kind, arch)
+        tuned = os.path.join(train_dir, f"{kind}_tune.ckpt")
         missing = [c for c in checkpoints[kind].values() if not os.path.exists(os.path.join(train_dir, c + ".ckpt"))]
-        if missing:
+        if os.path.exists(tuned):  # the tune stage's module holds every part, by prefix
+            torch.nn.ModuleDict(parts).load_state_dict(torch.load(tuned, map_location="cpu")["model"])
+            print(f"export: {kind} from {tuned}")
+        elif missing:
             print(f"export: skipping {kind}: no checkpoint for {', '.join(missing)}")
             continue
-        for prefix, ck in checkpoints[kind].items():
-            state = torch.load(os.path.join(train_dir, ck + ".ckpt"), map_location="cpu")["model"]
-            parts[prefix].load_state_dict(state)
+        else:
+            for prefix, ck in checkpoints[kind].items():
+                state = torch.load(os.path.join(train_dir, ck + ".ckpt"), map_location="cpu")["model"]
+                parts[prefix].load_state_dict(state)
         path = os.path.join(out_dir, f"{kind}.safetensors")
         safetensors_io.write(path, tensors_of(parts),
                              metadata(kind, arch, info["rate_hz"], info.get("data_hash"),

@@ -22,10 +22,15 @@ def embedding_source_ticks(n, cadence):
     an embedding at ticks N, 2N, ... and spreads its computation over N ticks, so the one
     started at k is used from tick k + N - 1 on; the embedding of tick 0 is computed at once
     when the stream starts. N = 1 computes every tick's own embedding inline."""
-    j = np.arange(n)
+    return embedding_source(np.arange(n), cadence)
+
+
+def embedding_source(ticks, cadence):
+    """embedding_source_ticks for any array of a stream's ticks."""
+    ticks = np.asarray(ticks)
     if cadence <= 1:
-        return j
-    return cadence * np.maximum(0, (j + 1 - cadence) // cadence)
+        return ticks
+    return cadence * np.maximum(0, (ticks + 1 - cadence) // cadence)
 
 
 def with_warm_up(a, warm_up):

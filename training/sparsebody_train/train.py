@@ -1,10 +1,12 @@
 """Trains every network on a dataset exported by `sparsebody dataset`.
 
     /usr/bin/python3 -m sparsebody_train.train --data DATA.safetensors --out DIR \
-        [--stages prior,encoder,embeddings,sparsebody,lstm,avatarposer] [--minutes ...] [--resume]
+        [--stages prior,encoder,embeddings,sparsebody,sparsebody_tune,lstm,lstm_tune,
+                  avatarposer,avatarposer_tune] [--minutes ...] [--resume]
 
 Each stage trains for a wall-clock budget (fits a 2-core machine), checkpoints every few
-minutes and at its end, and `--resume` continues where a stage stopped. Progress lines give
+minutes and at its end, and `--resume` continues where a stage stopped. A *_tune stage
+continues its model's first phase at a low learning rate; export prefers its checkpoint. Progress lines give
 loss and ETA; loss curves go to DIR/<stage>_loss.csv and .png. Under torchrun the same script
 runs data-parallel (DistributedDataParallel, gloo or nccl): each rank draws its own batches,
 rank 0 writes checkpoints and logs.
@@ -22,14 +24,23 @@ import torch.distributed as dist
 
 from . import losses
 from .data import Dataset, WindowSampler, to_tensor
-from .inference import embedding_source_ticks
-from .models import DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel, SparseEncoder
+from .inference import embedding_source
+from .models import WINDOW, DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel, SparseEncoder
 
-STAGES = ["prior", "encoder", "embeddings", "sparsebody", "lstm", "avatarposer"]
-DEFAULT_MINUTES = {"prior": 14, "encoder": 12, "embeddings": 0, "sparsebody": 45, "lstm": 45,
-                   "avatarposer": 45}
-BATCH = {"prior": 64, "encoder": 64, "sparsebody": 32, "lstm": 32, "avatarposer": 64}
-LR = {"prior": 1e-3, "encoder": 1e-3, "sparsebody": 2e-3, "lstm": 2e-3, "avatarposer": 1e-3}
+STAGES = ["prior", "encoder", "embeddings", "sparsebody", "sparsebody_tune", "lstm", "lstm_tune",
+          "avatarposer", "avatarposer_tune"]
+# The *_tune stages are a second phase of a model's training, restarted at a low learning
+# rate; every learnt model gets the same minutes, so they stay compared at equal training
+# time. With --tune-encoder, sparsebody's trains its encoder too (end to end, the embedding
+# computed in the forward pass on the runtime's schedule; ~30 encoder passes per window).
+DEFAULT_MINUTES = {"prior": 14, "encoder": 12, "embeddings": 0, "sparsebody": 45,
+                   "sparsebody_tune": 15, "lstm": 45, "lstm_tune": 15, "avatarposer": 45,
+                   "avatarposer_tune": 15}
+BATCH = {"prior": 64, "encoder": 64, "sparsebody": 32, "sparsebody_tune": 32, "lstm": 32,
+         "lstm_tune": 32, "avatarposer": 64, "avatarposer_tune": 64}
+TUNED_ENCODER_BATCH = 16  # sparsebody_tune --tune-encoder: each window costs ~30 encoder passes
+LR = {"prior": 1e-3, "encoder": 1e-3, "sparsebody": 2e-3, "sparsebody_tune": 3e-4, "lstm": 2e-3,
+      "lstm_tune": 3e-4, "avatarposer": 1e-3, "avatarposer_tune": 1.5e-4}
 SEQ_LENGTH = 90   # LSTM training windows (3 s at 30 Hz)
 BURN_IN = 15      # frames before the loss applies, as the seed does, except in windows that
                   # start where a clip (a stream) starts: see stream_start_fraction
@@ -148,6 +159,34 @@ class Stage:
             pass
 
 
+class TunedSequence(torch.nn.Module):
+    """What a *_tune stage trains: the sequence model and, for sparsebody, its encoder, held
+    even while frozen so that the checkpoint is the whole weight file (its state dict's
+    prefixes are export.build's). `embed(encoder)` gives the embeddings: precomputed, or
+    with --tune-encoder computed in the forward pass so that gradients reach the encoder."""
+
+    def __init__(self, sequence, encoder=None):
+        super().__init__()
+        self.sequence = sequence
+        if encoder is not None:
+            self.encoder = encoder
+
+    def forward(self, features, embed):
+        encoder = getattr(self, "encoder", None)
+        return self.sequence(features, embed(encoder) if encoder is not None else None)[0]
+
+
+class TunedAvatarPoser(torch.nn.Module):
+    """What avatarposer_tune trains, named by its weight file's prefix as TunedSequence is."""
+
+    def __init__(self, avatarposer):
+        super().__init__()
+        self.avatarposer = avatarposer
+
+    def forward(self, window):
+        return self.avatarposer(window)
+
+
 def load_checkpoint(out, name, model):
     path = os.path.join(out, f"{name}.ckpt")
     if not os.path.exists(path):
@@ -156,30 +195,27 @@ def load_checkpoint(out, name, model):
     return model
 
 
-def compute_embeddings(data, encoder, cadence, device, batch=512):
-    """Motion embedding of every frame as the runtime computes it: on the schedule of
-    inference.embedding_source_ticks, from causal windows of each clip."""
-    d = encoder.encoder.query.shape[0]
-    out = np.zeros((data.features.shape[0], d), dtype=np.float32)
-    starts, frames, targets = [], [], []
-    for c in range(len(data.clip_start)):
-        s, n = int(data.clip_start[c]), int(data.clip_length[c])
-        ticks, which = np.unique(embedding_source_ticks(n, cadence), return_inverse=True)
-        base = len(frames)
-        starts += [s] * len(ticks)
-        frames += list(s + ticks)
-        targets.append((s, n, base + which))
-    starts, frames = np.array(starts), np.array(frames)
-    offs = np.arange(-59, 1)
-    z = np.zeros((len(frames), d), dtype=np.float32)
+def window_embeddings(encoder, data, idx, start, cadence, device, chunk=256):
+    """The motion embedding the LSTM sees at each dataset row in `idx`, as the runtime
+    computes it: each clip is a stream from its first row `start` (broadcast to idx), the
+    embedding comes from the causal window of the tick inference.embedding_source gives,
+    padded with the clip's first frame. Each distinct window is encoded once."""
+    start = np.broadcast_to(start, idx.shape)
+    source = (start + embedding_source(idx - start, cadence)).ravel()
+    frames, first, which = np.unique(source, return_index=True, return_inverse=True)
+    rows = np.maximum(frames[:, None] + np.arange(-WINDOW + 1, 1)[None], start.ravel()[first, None])
+    z = torch.cat([encoder(to_tensor(data.features[rows[i:i + chunk]]).to(device))
+                   for i in range(0, len(rows), chunk)])
+    return z[torch.from_numpy(which.reshape(idx.shape)).to(z.device)]
+
+
+def compute_embeddings(data, encoder, cadence, device):
+    """window_embeddings of every row, for the LSTM stage that trains on a frozen encoder."""
     encoder.eval()
     with torch.no_grad():
-        for i in range(0, len(frames), batch):
-            idx = np.maximum(frames[i:i + batch, None] + offs[None], starts[i:i + batch, None])
-            z[i:i + batch] = encoder(to_tensor(data.features[idx]).to(device)).cpu().numpy()
-    for s, n, rows in targets:
-        out[s:s + n] = z[rows]
-    return out
+        rows = np.arange(data.features.shape[0])
+        return window_embeddings(encoder, data, rows, data.clip_start[data.frame_clip], cadence,
+                                 device, chunk=512).cpu().numpy()
 
 
 def feature_statistics(data, clips):
@@ -224,6 +260,8 @@ def main(argv=None):
                         "about 2-3x faster than two for these small networks")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--no-velocity-loss", action="store_true", help="ablation: drop the MPJVE term")
+    p.add_argument("--tune-encoder", action="store_true",
+                   help="ablation: sparsebody_tune trains the encoder with the LSTM, end to end")
     p.add_argument("--lstm-warm-up", type=int, default=DEFAULT_ARCH["lstm_warm_up"],
                    help="ticks of a stream's first tick the LSTMs run on before it (0: none)")
     args = p.parse_args(argv)
@@ -318,20 +356,38 @@ def main(argv=None):
         dist.barrier()
 
     velocity_weight = 0.0 if args.no_velocity_loss else 1.0
-    for name, use_me in (("sparsebody", True), ("lstm", False)):
+    for name, use_me, tune in (("sparsebody", True, False), ("sparsebody_tune", True, True),
+                               ("lstm", False, False), ("lstm_tune", False, True)):
         if name not in stages:
             continue
-        emb = np.load(emb_path, mmap_mode="r") if use_me else None
-        model = run.wrap(with_feature_norm(SequenceModel(arch, use_embedding=use_me), stats))
+        sequence = SequenceModel(arch, use_embedding=use_me)
+        tuned_encoder = use_me and tune and args.tune_encoder
+        batch = TUNED_ENCODER_BATCH if tuned_encoder else BATCH[name]
+        emb = np.load(emb_path, mmap_mode="r") if use_me and not tuned_encoder else None
+        if not tune:
+            model = run.wrap(with_feature_norm(sequence, stats))
+
+            def forward(x, idx, clips, model=model, emb=emb):
+                return model(x, to_tensor(emb[idx]).to(dev) if emb is not None else None)[0]
+        else:  # from the first phase's networks, feature norms included
+            load_checkpoint(args.out, name.removesuffix("_tune"), sequence)
+            encoder = load_checkpoint(args.out, "encoder", SparseEncoder(arch)) if use_me else None
+            if use_me and not tuned_encoder:
+                encoder.requires_grad_(False)
+            model = run.wrap(TunedSequence(sequence, encoder))
+
+            def forward(x, idx, clips, model=model, emb=emb):
+                if emb is not None:
+                    return model(x, lambda enc: to_tensor(emb[idx]).to(dev))
+                return model(x, lambda enc: window_embeddings(
+                    enc, data, idx, data.clip_start[clips][:, None], arch["me_cadence"], dev))
 
         lead = arch["lstm_warm_up"]
         at_start_share = stream_start_fraction(data, train.clips, SEQ_LENGTH, lead)
         run.log(f"[{name}] {at_start_share:.0%} of the windows start at a stream's start")
 
-        def seq_losses(idx, clips, at_start, valid, model=model, emb=emb):
-            x = to_tensor(data.features[idx]).to(dev)
-            me = to_tensor(emb[idx]).to(dev) if emb is not None else None
-            pred, _ = model(x, me)
+        def seq_losses(idx, clips, at_start, valid, forward=forward):
+            pred = forward(to_tensor(data.features[idx]).to(dev), idx, clips)
             true = to_tensor(data.rot6d[idx]).to(dev)
             # Mid-stream windows are scored after a burn-in, as the seed does; windows that
             # start where a stream starts begin with the runtime's warm-up (the first tick
@@ -341,21 +397,28 @@ def main(argv=None):
             scored = torch.from_numpy(valid & (np.arange(idx.shape[1])[None] >= first_scored[:, None])).to(dev)
             return losses.sequence_losses(pred, true, skel(clips), velocity_weight, scored)
         vb = fixed(f"seq{lead}", lambda: val.sequences(128, SEQ_LENGTH, at_start_share, lead))
+        if tuned_encoder:  # a quarter of it: each window costs ~30 encoder passes
+            vb = tuple(a[:32] for a in vb)
         Stage(run, name, args.out, model, minutes[name], args.resume).train(
-            lambda f=seq_losses, p=at_start_share: f(*train.sequences(BATCH[name], SEQ_LENGTH, p, lead)),
+            lambda f=seq_losses, p=at_start_share: f(*train.sequences(batch, SEQ_LENGTH, p, lead)),
             lambda f=seq_losses: f(*vb))
 
-    if "avatarposer" in stages:
-        ap = run.wrap(with_feature_norm(AvatarPoser(arch), stats))
+    for name in ("avatarposer", "avatarposer_tune"):
+        if name not in stages:
+            continue
+        if name == "avatarposer":
+            ap = run.wrap(with_feature_norm(AvatarPoser(arch), stats))
+        else:
+            ap = run.wrap(TunedAvatarPoser(load_checkpoint(args.out, "avatarposer", AvatarPoser(arch))))
 
-        def ap_losses(idx, clips):
+        def ap_losses(idx, clips, ap=ap):
             pred = ap(to_tensor(data.features[idx]).to(dev))
             true = to_tensor(data.rot6d[idx[:, -1]]).to(dev)
             return losses.avatarposer_losses(pred, true, skel(clips))
         vb = fixed("ap", lambda: val.causal_windows(256, arch["ap_window"]))
-        Stage(run, "avatarposer", args.out, ap, minutes["avatarposer"], args.resume).train(
-            lambda: ap_losses(*train.causal_windows(BATCH["avatarposer"], arch["ap_window"])),
-            lambda: ap_losses(*vb))
+        Stage(run, name, args.out, ap, minutes[name], args.resume).train(
+            lambda f=ap_losses, n=name: f(*train.causal_windows(BATCH[n], arch["ap_window"])),
+            lambda f=ap_losses: f(*vb))
 
     if run.distributed:
         dist.destroy_process_group()
