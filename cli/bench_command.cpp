@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -89,7 +90,8 @@ nlohmann::json torch_latency(const std::string& path, int frames, int cadence) {
 }
 
 int run_bench(const BenchOptions& o) {
-  const std::string path = model_path(o.model);
+  // Absolute: the PyTorch side runs from the training folder.
+  const std::string path = std::filesystem::absolute(model_path(o.model)).string();
   auto est = load_estimator(o.model, Skeleton::standard());
   if (!est) return fail("bench", est.error());
   const int cadence = est.value().embedding_cadence();
