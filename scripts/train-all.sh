@@ -12,10 +12,15 @@
 # Two single-threaded processes train side by side, about 105 minutes each (ours, then
 # lstm_tune; lstm, then AvatarPoser): on these small networks one PyTorch thread per core is
 # 2-3x faster than two threads in one.
+# BVH_DIR and WORK_DIR are taken relative to where it is run; WORK_DIR defaults to the
+# repository's build/train.
 set -euo pipefail
-cd "$(dirname "$0")/.."
 bvh=${1:?usage: train-all.sh BVH_DIR [WORK_DIR]}
-work=${2:-build/train}
+[ -d "$bvh" ] || { echo "train-all: BVH_DIR '$bvh' is not a folder" >&2; exit 1; }
+bvh=$(realpath "$bvh")
+work=${2:+$(realpath -m "$2")}
+cd "$(dirname "$0")/.."
+work=$(realpath -m "${work:-build/train}")
 minutes=${TRAIN_MINUTES:-prior=14,encoder=12,sparsebody=45,sparsebody_tune=15,lstm=45,lstm_tune=15,avatarposer=45,avatarposer_tune=15}
 seed=${TRAIN_SEED:-1}
 bash scripts/install-deps.sh
@@ -26,7 +31,7 @@ mkdir -p "$work"
 [ -f "$work/data.safetensors" ] || "$cli" dataset --bvh "$bvh" --out "$work/data.safetensors"
 train() {
   (cd training && OMP_NUM_THREADS=1 /usr/bin/python3 -m sparsebody_train.train --threads 1 --seed "$seed" \
-     --data "../$work/data.safetensors" --out "../$work" --minutes "$minutes" --resume --stages "$1")
+     --data "$work/data.safetensors" --out "$work" --minutes "$minutes" --resume --stages "$1")
 }
 (train prior,encoder,embeddings,sparsebody,sparsebody_tune 2>&1 | tee "$work/train_ours.log") &
 ours=$!
@@ -36,6 +41,6 @@ avatarposer=$!
 wait "$ours"
 train lstm_tune 2>&1 | tee -a "$work/train_lstm.log"  # on the core ours had; lstm is done
 wait "$avatarposer"
-(cd training && /usr/bin/python3 -m sparsebody_train.export --train "../$work" --out ../model/weights)
+(cd training && /usr/bin/python3 -m sparsebody_train.export --train "$work" --out ../model/weights)
 SPARSEBODY_MODEL_DIR=model/weights "$cli" eval --data "$work/data.safetensors" --json > "$work/eval.json"
 SPARSEBODY_MODEL_DIR=model/weights "$cli" eval --data "$work/data.safetensors"
