@@ -14,18 +14,27 @@
 # Budgets: ABLATION_MINUTES (default "encoder=12,sparsebody=20"; sparsebody_tune keeps
 # train-all.sh's 15). Each run ends with
 # WORK_DIR/ablations/NAME/eval.json, from the C++ evaluation on the validation takes.
+# Paths are taken relative to where it is run, as train-all.sh's; WORK_DIR defaults to the
+# repository's build/train.
 set -euo pipefail
-cd "$(dirname "$0")/.."
 bvh=${1:?usage: train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]}
-work=$(realpath "${2:-build/train}")
+[ -d "$bvh" ] || { echo "train-ablations: BVH_DIR '$bvh' is not a folder" >&2; exit 1; }
+bvh=$(realpath "$bvh")
+work=${2:+$(realpath -m "$2")}
+cli=${SPARSEBODY_CLI:+$(realpath -m "$SPARSEBODY_CLI")}
+cd "$(dirname "$0")/.."
+work=$(realpath -m "${work:-build/train}")
 ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning}
 minutes=${ABLATION_MINUTES:-encoder=12,sparsebody=20}
-cli=${SPARSEBODY_CLI:-./build/release/cli/sparsebody}
+cli=${cli:-./build/release/cli/sparsebody}
 [ -x "$cli" ] || { cmake --preset release && cmake --build --preset release -j"$(nproc)"; }
 cli=$(realpath "$cli")
-for f in data.safetensors prior.ckpt encoder.ckpt embeddings.npy; do
-  [ -e "$work/$f" ] || { echo "train-ablations: $work/$f is missing; run scripts/train-all.sh first" >&2; exit 1; }
-done
+need() {  # FILE...: what train-all.sh left in WORK_DIR that an ablation reuses
+  for f; do
+    [ -e "$work/$f" ] || { echo "train-ablations: $work/$f is missing; run scripts/train-all.sh first" >&2; exit 1; }
+  done
+}
+need data.safetensors prior.ckpt encoder.ckpt embeddings.npy
 
 train() {  # DIR DATA STAGES [extra train.py options]
   local dir=$1 data=$2 stages=$3
@@ -64,7 +73,7 @@ print(" ".join(args + (["--no-yaw"] if m.get("random_yaw") == "false" else [])))
       train "$dir" "$data" encoder,embeddings,sparsebody
       ;;
     encoder-tuning)
-      [ -e "$work/sparsebody.ckpt" ] || { echo "train-ablations: $work/sparsebody.ckpt is missing; run scripts/train-all.sh first" >&2; exit 1; }
+      need sparsebody.ckpt
       cp -n "$work/encoder.ckpt" "$work/embeddings.npy" "$work/sparsebody.ckpt" "$dir/"
       train "$dir" "$work/data.safetensors" sparsebody_tune --tune-encoder
       ;;
