@@ -11,8 +11,20 @@
 #   encoder-tuning       the second training phase (sparsebody_tune) with the encoder trained
 #                        too, end to end, from WORK_DIR's first phase; compare with
 #                        train-all.sh's own sparsebody_tune (WORK_DIR/eval.json)
+#   embedding-from-baseline
+#                        what the embedding adds, paired: sparsebody_tune starts from the
+#                        baseline LSTM's first phase (WORK_DIR/lstm.ckpt) with the
+#                        embedding's input weights at zero, so it differs from train-all.sh's
+#                        lstm_tune only by the embedding; compare with WORK_DIR/eval.json's lstm
+#   longer-prior         its own prior and sparse encoder at ABLATION_PRIOR_MINUTES, default
+#                        sizes, then as embedding-from-baseline
+#   larger-prior         the same with a larger prior (4 + 4 layers, feed-forward 256; the
+#                        sparse encoder and the latent keep their run-time sizes)
+#   encoder-focus        its own sparse encoder (ABLATION_MINUTES' encoder budget) whose
+#                        reconstruction loss favours the window's last ticks
+#                        (--encoder-focus 3), then as embedding-from-baseline
 # Budgets: ABLATION_MINUTES (default "encoder=12,sparsebody=20"; sparsebody_tune keeps
-# train-all.sh's 15). Each run ends with
+# train-all.sh's 15), ABLATION_PRIOR_MINUTES (default "prior=25,encoder=15"). Each run ends with
 # WORK_DIR/ablations/NAME/eval.json, from the C++ evaluation on the validation takes.
 # Paths are taken relative to where it is run, as train-all.sh's; WORK_DIR defaults to the
 # repository's build/train.
@@ -24,8 +36,9 @@ work=${2:+$(realpath -m "$2")}
 cli=${SPARSEBODY_CLI:+$(realpath -m "$SPARSEBODY_CLI")}
 cd "$(dirname "$0")/.."
 work=$(realpath -m "${work:-build/train}")
-ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning}
+ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning,embedding-from-baseline,longer-prior,larger-prior,encoder-focus}
 minutes=${ABLATION_MINUTES:-encoder=12,sparsebody=20}
+prior_minutes=${ABLATION_PRIOR_MINUTES:-prior=25,encoder=15}
 cli=${cli:-./build/release/cli/sparsebody}
 [ -x "$cli" ] || { cmake --preset release && cmake --build --preset release -j"$(nproc)"; }
 cli=$(realpath "$cli")
@@ -48,10 +61,9 @@ train() {  # DIR DATA STAGES [extra train.py options]
 for name in ${ablations//,/ }; do
   dir="$work/ablations/$name"
   mkdir -p "$dir"
-  cp -n "$work/prior.ckpt" "$dir/"
   case "$name" in
     reference | no-velocity-loss)
-      cp -n "$work/encoder.ckpt" "$work/embeddings.npy" "$dir/"
+      cp -n "$work/prior.ckpt" "$work/encoder.ckpt" "$work/embeddings.npy" "$dir/"
       flags=()
       [ "$name" = no-velocity-loss ] && flags=(--no-velocity-loss)
       train "$dir" "$work/data.safetensors" sparsebody "${flags[@]}"
@@ -70,12 +82,32 @@ args = ["--rate", m["rate_hz"], "--augmentations", m["augmentations"],
 print(" ".join(args + (["--no-yaw"] if m.get("random_yaw") == "false" else [])))' "$work/data.safetensors")
         "$cli" dataset --bvh "$bvh" --out "$data" --velocity-from normalised "${same[@]}"
       fi
+      cp -n "$work/prior.ckpt" "$dir/"
       train "$dir" "$data" encoder,embeddings,sparsebody
       ;;
     encoder-tuning)
       need sparsebody.ckpt
-      cp -n "$work/encoder.ckpt" "$work/embeddings.npy" "$work/sparsebody.ckpt" "$dir/"
+      cp -n "$work/prior.ckpt" "$work/encoder.ckpt" "$work/embeddings.npy" "$work/sparsebody.ckpt" "$dir/"
       train "$dir" "$work/data.safetensors" sparsebody_tune --tune-encoder
+      ;;
+    embedding-from-baseline)
+      need lstm.ckpt
+      cp -n "$work/prior.ckpt" "$work/encoder.ckpt" "$work/embeddings.npy" "$work/lstm.ckpt" "$dir/"
+      train "$dir" "$work/data.safetensors" sparsebody_tune --sparsebody-from lstm
+      ;;
+    encoder-focus)
+      need lstm.ckpt
+      cp -n "$work/prior.ckpt" "$work/lstm.ckpt" "$dir/"
+      train "$dir" "$work/data.safetensors" encoder,embeddings,sparsebody_tune --sparsebody-from lstm \
+        --encoder-focus 3
+      ;;
+    longer-prior | larger-prior)
+      need lstm.ckpt
+      cp -n "$work/lstm.ckpt" "$dir/"
+      size=()
+      [ "$name" = larger-prior ] && size=(--arch prior_layers=4,prior_ff=256)
+      minutes="$minutes,$prior_minutes" train "$dir" "$work/data.safetensors" \
+        prior,encoder,embeddings,sparsebody_tune --sparsebody-from lstm "${size[@]}"
       ;;
     *)
       echo "train-ablations: unknown ablation '$name'" >&2

@@ -43,10 +43,18 @@ PY
 # The ablation script runs every ablation end to end on the same tiny data.
 ln -s "$work/data.safetensors" "$work/train/data.safetensors"
 SPARSEBODY_CLI="$cli" ABLATION_MINUTES=encoder=0.03,sparsebody=0.03,sparsebody_tune=0.03 \
+  ABLATION_PRIOR_MINUTES=prior=0.03,encoder=0.03 \
   bash "$here/../scripts/train-ablations.sh" "$work/bvh" "$work/train"
-for a in reference no-velocity-loss normalised-velocity encoder-tuning; do
+for a in reference no-velocity-loss normalised-velocity encoder-tuning embedding-from-baseline \
+         longer-prior larger-prior encoder-focus; do
   grep -q mpjpe_cm "$work/train/ablations/$a/eval.json"
 done
+grep -q '"prior_layers": 4' "$work/train/ablations/larger-prior/architecture.json"
+grep -q '"prior_layers": 2' "$work/train/ablations/longer-prior/architecture.json"
+# What the prior and the sparse path reconstruct (the model card's diagnosis of the embedding).
+/usr/bin/python3 -m sparsebody_train.reconstruction --train "$work/train" --windows 16 --json \
+  --fit-latent 3 > "$work/reconstruction.json"
+grep -q fitted_last_tick_mpjpe_cm "$work/reconstruction.json"
 grep -q '"velocity_source": "normalised"' "$work/train/ablations/normalised-velocity/architecture.json"
 # Each embedding cadence gets its own row, and the cadence changes what the model does.
 SPARSEBODY_MODEL_DIR="$work/weights" "$cli" eval --data "$work/data.safetensors" --json \

@@ -29,13 +29,16 @@ def sequence_losses(pred6d, true6d, skeleton, velocity_weight=1.0, scored=None):
     return total, {"r6d": rot.item(), "mpjpe_m": mpjpe.item(), "mpjve_m_per_frame": vel.item()}
 
 
-def motion_losses(pred, true, skeleton):
-    """Prior reconstruction: 6D + translation MSE, their frame-difference MSE, FK MPJPE."""
-    rc = ((pred - true) ** 2).mean()
-    vel = (((pred[:, 1:] - pred[:, :-1]) - (true[:, 1:] - true[:, :-1])) ** 2).mean()
+def motion_losses(pred, true, skeleton, tick_weight=None):
+    """Prior reconstruction: 6D + translation MSE, their frame-difference MSE, FK MPJPE,
+    each a mean over the window's ticks, weighted by `tick_weight` [T] (mean 1) if given."""
+    w = torch.ones(pred.shape[1], device=pred.device) if tick_weight is None else tick_weight
+    rc = (((pred - true) ** 2).mean(dim=-1) * w).mean()
+    dv = (((pred[:, 1:] - pred[:, :-1]) - (true[:, 1:] - true[:, :-1])) ** 2).mean(dim=-1)
+    vel = (dv * w[1:]).mean() / w[1:].mean()
     pj = fk_from_6d(pred[..., :132], skeleton)
     tj = fk_from_6d(true[..., :132], skeleton)
-    xyz = (pj - tj).norm(dim=-1).mean()
+    xyz = ((pj - tj).norm(dim=-1).mean(dim=-1) * w).mean()
     total = rc + 10.0 * vel + xyz
     return total, {"rc": rc.item(), "vel": vel.item(), "mpjpe_m": xyz.item()}
 

@@ -12,8 +12,11 @@ WINDOW = 60
 
 DEFAULT_ARCH = {
     "window": WINDOW,
-    "d_model": 64, "heads": 4, "ff": 128, "encoder_layers": 2, "decoder_layers": 2,
+    "d_model": 64, "heads": 4, "ff": 128, "encoder_layers": 2,
     "dropout": 0.1,
+    # The prior's own depth and width: only its latent (d_model) is shared with the sparse
+    # encoder, and the prior never runs at run time, so it may be larger than the encoder.
+    "prior_layers": 2, "prior_ff": 128,
     "me_mapped": 64, "lstm_hidden": 128, "lstm_layers": 3, "lstm_dropout": 0.2,
     "me_cadence": 3,
     # At a stream's start the LSTM first runs this many ticks on a copy of the first tick
@@ -81,11 +84,14 @@ class MotionPrior(nn.Module):
     def __init__(self, arch):
         super().__init__()
         d = arch["d_model"]
-        self.encoder = WindowEncoder(MOTION, arch)
+        # Runs from before prior_layers/prior_ff existed had the encoder's sizes.
+        own = dict(arch, encoder_layers=arch.get("prior_layers", arch["encoder_layers"]),
+                   ff=arch.get("prior_ff", arch["ff"]))
+        self.encoder = WindowEncoder(MOTION, own)
         self.register_buffer("queries", sinusoidal(arch["window"], d), persistent=False)
-        layer = nn.TransformerDecoderLayer(d, arch["heads"], arch["ff"], arch["dropout"],
+        layer = nn.TransformerDecoderLayer(d, arch["heads"], own["ff"], arch["dropout"],
                                            activation="gelu", batch_first=True)
-        self.decoder = nn.TransformerDecoder(layer, arch["decoder_layers"])
+        self.decoder = nn.TransformerDecoder(layer, own["encoder_layers"])
         self.output = nn.Linear(d, MOTION)
 
     def decode(self, z):  # z [B, d] -> [B, 60, MOTION]
@@ -138,6 +144,19 @@ class SequenceModel(nn.Module):
     def feature_input(self):
         extra = self.lstm.input_size - FEATURES
         return self.lstm.weight_ih_l0, self.lstm.bias_ih_l0, slice(extra, extra + FEATURES)
+
+    def start_from_baseline(self, baseline):
+        """Takes every weight of a trained baseline (b), which reads X_t alone; the LSTM's
+        input weights for the embedding start at zero, so this model starts out computing
+        exactly what the baseline does and learns what the embedding adds."""
+        with torch.no_grad():
+            state = dict(baseline.state_dict())
+            old = state["lstm.weight_ih_l0"]
+            extra = self.lstm.input_size - FEATURES
+            state["lstm.weight_ih_l0"] = torch.cat([old.new_zeros(old.shape[0], extra), old], dim=1)
+            state.update({k: v for k, v in self.state_dict().items() if k.startswith("me_mapper.")})
+            self.load_state_dict(state)
+        return self
 
 
 class AvatarPoser(nn.Module):

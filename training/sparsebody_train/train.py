@@ -218,6 +218,17 @@ def compute_embeddings(data, encoder, cadence, device):
                                  device, chunk=512).cpu().numpy()
 
 
+def recent_tick_weights(window, ticks, device):
+    """Weights of a causal window's ticks in the sparse encoder's reconstruction loss, mean
+    1: exp(-age / ticks), age 0 being the window's last tick, the one the LSTM estimates;
+    None (every tick alike) for ticks = 0. The frozen decoder can place a window's last
+    pose far more precisely than its average one (docs/model-card.md, "Ablations")."""
+    if ticks <= 0:
+        return None
+    w = torch.exp(-torch.arange(window - 1, -1, -1, dtype=torch.float32) / ticks)
+    return (w / w.mean()).to(device)
+
+
 def feature_statistics(data, clips):
     """Per-column mean and standard deviation of the features of the training takes. A
     column that never varies (the head's horizontal position after normalisation) keeps
@@ -262,6 +273,14 @@ def main(argv=None):
     p.add_argument("--no-velocity-loss", action="store_true", help="ablation: drop the MPJVE term")
     p.add_argument("--tune-encoder", action="store_true",
                    help="ablation: sparsebody_tune trains the encoder with the LSTM, end to end")
+    p.add_argument("--sparsebody-from", choices=["sparsebody", "lstm"], default="sparsebody",
+                   help="first phase sparsebody_tune starts from: its own (sparsebody stage) or "
+                        "the baseline LSTM's (lstm stage), the embedding's input weights at zero")
+    p.add_argument("--encoder-focus", type=float, default=0.0, metavar="TICKS",
+                   help="the sparse encoder's reconstruction weights a window's ticks by "
+                        "exp(-age / TICKS), favouring its last (0: every tick alike)")
+    p.add_argument("--arch", default="", help="architecture overrides, integers, e.g. "
+                   "prior_layers=4,prior_ff=256 (every stage of one run needs the same)")
     p.add_argument("--lstm-warm-up", type=int, default=DEFAULT_ARCH["lstm_warm_up"],
                    help="ticks of a stream's first tick the LSTMs run on before it (0: none)")
     args = p.parse_args(argv)
@@ -284,6 +303,11 @@ def main(argv=None):
 
     data = Dataset(args.data)
     arch = dict(DEFAULT_ARCH, lstm_warm_up=args.lstm_warm_up)
+    for item in filter(None, args.arch.split(",")):
+        k, _, v = item.partition("=")
+        if k not in arch or not v.lstrip("-").isdigit():
+            sys.exit(f"train: --arch '{item}': expected KEY=INTEGER with KEY one of {', '.join(arch)}")
+        arch[k] = int(v)
     # Atomically: the two processes of train-all.sh write the same file at start.
     info_path = os.path.join(args.out, "architecture.json")
     with open(f"{info_path}.{os.getpid()}", "w") as f:
@@ -332,13 +356,14 @@ def main(argv=None):
         for q in prior.parameters():
             q.requires_grad_(False)
         enc = run.wrap(with_feature_norm(SparseEncoder(arch), stats))
+        focus = recent_tick_weights(arch["window"], args.encoder_focus, dev)
 
         def enc_losses(idx, clips):
             m = to_tensor(data.motion(idx)).to(dev)
             z = enc(to_tensor(data.features[idx]).to(dev))
             with torch.no_grad():
                 z_true = prior.encoder(m)
-            rec_loss, parts = losses.motion_losses(prior.decode(z), m, skel(clips))
+            rec_loss, parts = losses.motion_losses(prior.decode(z), m, skel(clips), focus)
             latent = ((z - z_true) ** 2).mean()
             parts["latent"] = latent.item()
             return rec_loss + 0.1 * latent, parts
@@ -370,7 +395,11 @@ def main(argv=None):
             def forward(x, idx, clips, model=model, emb=emb):
                 return model(x, to_tensor(emb[idx]).to(dev) if emb is not None else None)[0]
         else:  # from the first phase's networks, feature norms included
-            load_checkpoint(args.out, name.removesuffix("_tune"), sequence)
+            if use_me and args.sparsebody_from == "lstm":
+                sequence.start_from_baseline(
+                    load_checkpoint(args.out, "lstm", SequenceModel(arch, use_embedding=False)))
+            else:
+                load_checkpoint(args.out, name.removesuffix("_tune"), sequence)
             encoder = load_checkpoint(args.out, "encoder", SparseEncoder(arch)) if use_me else None
             if use_me and not tuned_encoder:
                 encoder.requires_grad_(False)
