@@ -85,13 +85,13 @@ class MotionPrior(nn.Module):
         super().__init__()
         d = arch["d_model"]
         # Runs from before prior_layers/prior_ff existed had the encoder's sizes.
-        own = dict(arch, encoder_layers=arch.get("prior_layers", arch["encoder_layers"]),
-                   ff=arch.get("prior_ff", arch["ff"]))
-        self.encoder = WindowEncoder(MOTION, own)
+        layers = arch.get("prior_layers", arch["encoder_layers"])
+        ff = arch.get("prior_ff", arch["ff"])
+        self.encoder = WindowEncoder(MOTION, dict(arch, encoder_layers=layers, ff=ff))
         self.register_buffer("queries", sinusoidal(arch["window"], d), persistent=False)
-        layer = nn.TransformerDecoderLayer(d, arch["heads"], own["ff"], arch["dropout"],
+        layer = nn.TransformerDecoderLayer(d, arch["heads"], ff, arch["dropout"],
                                            activation="gelu", batch_first=True)
-        self.decoder = nn.TransformerDecoder(layer, own["encoder_layers"])
+        self.decoder = nn.TransformerDecoder(layer, layers)
         self.output = nn.Linear(d, MOTION)
 
     def decode(self, z):  # z [B, d] -> [B, 60, MOTION]

@@ -259,6 +259,21 @@ def with_feature_norm(model, stats):
     return model
 
 
+def overridden(defaults, text, option, convert):
+    """`defaults` with the KEY=VALUE,... of `text` applied; a clear exit for a bad item."""
+    out = dict(defaults)
+    for item in filter(None, text.split(",")):
+        k, _, v = item.partition("=")
+        try:
+            if k not in out:
+                raise ValueError
+            out[k] = convert(v)
+        except ValueError:
+            sys.exit(f"train: {option} '{item}': expected KEY={convert.__name__.upper()} with KEY "
+                     f"one of {', '.join(out)}")
+    return out
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", required=True)
@@ -292,22 +307,14 @@ def main(argv=None):
     run = Run()
     torch.manual_seed(args.seed + run.rank)
     os.makedirs(args.out, exist_ok=True)
-    minutes = dict(DEFAULT_MINUTES)
-    for item in filter(None, args.minutes.split(",")):
-        k, v = item.split("=")
-        minutes[k] = float(v)
+    minutes = overridden(DEFAULT_MINUTES, args.minutes, "--minutes", float)
     stages = args.stages.split(",")
     for s in stages:
         if s not in STAGES:
             sys.exit(f"train: unknown stage '{s}'; stages are {', '.join(STAGES)}")
 
+    arch = overridden(dict(DEFAULT_ARCH, lstm_warm_up=args.lstm_warm_up), args.arch, "--arch", int)
     data = Dataset(args.data)
-    arch = dict(DEFAULT_ARCH, lstm_warm_up=args.lstm_warm_up)
-    for item in filter(None, args.arch.split(",")):
-        k, _, v = item.partition("=")
-        if k not in arch or not v.lstrip("-").isdigit():
-            sys.exit(f"train: --arch '{item}': expected KEY=INTEGER with KEY one of {', '.join(arch)}")
-        arch[k] = int(v)
     # Atomically: the two processes of train-all.sh write the same file at start.
     info_path = os.path.join(args.out, "architecture.json")
     with open(f"{info_path}.{os.getpid()}", "w") as f:
