@@ -3,7 +3,7 @@
 # the same budget as a reference run of the default settings:
 #   bash scripts/train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]
 # WORK_DIR is train-all.sh's (its dataset, prior, sparse encoder and embeddings are reused).
-# ABLATIONS, comma-separated, run one after another (default: all four):
+# ABLATIONS, comma-separated, run one after another (default: all of them):
 #   reference            the default settings at the ablation budget
 #   no-velocity-loss     without the MPJVE term of the loss
 #   normalised-velocity  velocity features from the normalised positions (its own dataset
@@ -20,6 +20,11 @@
 #                        sizes, then as embedding-from-baseline
 #   larger-prior         the same with a larger prior (4 + 4 layers, feed-forward 256; the
 #                        sparse encoder and the latent keep their run-time sizes)
+#   wider-latent         as longer-prior with a latent of 128 (d_model 128 for the prior and
+#                        the sparse encoder, feed-forward 256): the encoder costs about twice
+#                        the run time per tick
+#   query-latent         as longer-prior with the prior decoder's queries conditioned on the
+#                        latent (prior_query_latent=1; the prior never runs at run time)
 #   encoder-focus        its own sparse encoder (ABLATION_MINUTES' encoder budget) whose
 #                        reconstruction loss favours the window's last ticks
 #                        (--encoder-focus 3), then as embedding-from-baseline
@@ -36,7 +41,7 @@ work=${2:+$(realpath -m "$2")}
 cli=${SPARSEBODY_CLI:+$(realpath -m "$SPARSEBODY_CLI")}
 cd "$(dirname "$0")/.."
 work=$(realpath -m "${work:-build/train}")
-ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning,embedding-from-baseline,longer-prior,larger-prior,encoder-focus}
+ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning,embedding-from-baseline,longer-prior,larger-prior,wider-latent,query-latent,encoder-focus}
 minutes=${ABLATION_MINUTES:-encoder=12,sparsebody=20}
 prior_minutes=${ABLATION_PRIOR_MINUTES:-prior=25,encoder=15}
 cli=${cli:-./build/release/cli/sparsebody}
@@ -101,11 +106,15 @@ print(" ".join(args + (["--no-yaw"] if m.get("random_yaw") == "false" else [])))
       train "$dir" "$work/data.safetensors" encoder,embeddings,sparsebody_tune --sparsebody-from lstm \
         --encoder-focus 3
       ;;
-    longer-prior | larger-prior)
+    longer-prior | larger-prior | wider-latent | query-latent)
       need lstm.ckpt
       cp -n "$work/lstm.ckpt" "$dir/"
-      size=()
-      [ "$name" = larger-prior ] && size=(--arch prior_layers=4,prior_ff=256)
+      case "$name" in
+        longer-prior) size=() ;;
+        larger-prior) size=(--arch prior_layers=4,prior_ff=256) ;;
+        wider-latent) size=(--arch d_model=128,ff=256,prior_ff=256) ;;
+        query-latent) size=(--arch prior_query_latent=1) ;;
+      esac
       minutes="$minutes,$prior_minutes" train "$dir" "$work/data.safetensors" \
         prior,encoder,embeddings,sparsebody_tune --sparsebody-from lstm "${size[@]}"
       ;;

@@ -46,11 +46,14 @@ SPARSEBODY_CLI="$cli" ABLATION_MINUTES=encoder=0.03,sparsebody=0.03,sparsebody_t
   ABLATION_PRIOR_MINUTES=prior=0.03,encoder=0.03 \
   bash "$here/../scripts/train-ablations.sh" "$work/bvh" "$work/train"
 for a in reference no-velocity-loss normalised-velocity encoder-tuning embedding-from-baseline \
-         longer-prior larger-prior encoder-focus; do
+         longer-prior larger-prior wider-latent query-latent encoder-focus; do
   grep -q mpjpe_cm "$work/train/ablations/$a/eval.json"
 done
 grep -q '"prior_layers": 4' "$work/train/ablations/larger-prior/architecture.json"
 grep -q '"prior_layers": 2' "$work/train/ablations/longer-prior/architecture.json"
+grep -q '"d_model": 128' "$work/train/ablations/wider-latent/architecture.json"
+grep -q '"prior_query_latent": 1' "$work/train/ablations/query-latent/architecture.json"
+grep -q '"prior_query_latent": 0' "$work/train/ablations/longer-prior/architecture.json"
 # What the prior and the sparse path reconstruct (the model card's diagnosis of the embedding).
 /usr/bin/python3 -m sparsebody_train.reconstruction --train "$work/train" --windows 16 --json \
   --fit-latent 3 > "$work/reconstruction.json"

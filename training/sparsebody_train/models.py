@@ -17,6 +17,11 @@ DEFAULT_ARCH = {
     # The prior's own depth and width: only its latent (d_model) is shared with the sparse
     # encoder, and the prior never runs at run time, so it may be larger than the encoder.
     "prior_layers": 2, "prior_ff": 128,
+    # 1: the prior decoder's queries are the positions plus the latent. With the latent as
+    # the only memory token, cross-attention gives every query the same vector, so the
+    # latent reaches the first layer's self-attention not at all; adding it to the
+    # queries lets every layer condition on it.
+    "prior_query_latent": 0,
     "me_mapped": 64, "lstm_hidden": 128, "lstm_layers": 3, "lstm_dropout": 0.2,
     "me_cadence": 3,
     # At a stream's start the LSTM first runs this many ticks on a copy of the first tick
@@ -87,6 +92,7 @@ class MotionPrior(nn.Module):
         # Runs from before prior_layers/prior_ff existed had the encoder's sizes.
         layers = arch.get("prior_layers", arch["encoder_layers"])
         ff = arch.get("prior_ff", arch["ff"])
+        self.query_latent = bool(arch.get("prior_query_latent", 0))
         self.encoder = WindowEncoder(MOTION, dict(arch, encoder_layers=layers, ff=ff))
         self.register_buffer("queries", sinusoidal(arch["window"], d), persistent=False)
         layer = nn.TransformerDecoderLayer(d, arch["heads"], ff, arch["dropout"],
@@ -96,6 +102,8 @@ class MotionPrior(nn.Module):
 
     def decode(self, z):  # z [B, d] -> [B, 60, MOTION]
         q = self.queries.expand(z.shape[0], -1, -1)
+        if self.query_latent:
+            q = q + z.unsqueeze(1)
         return self.output(self.decoder(q, z.unsqueeze(1)))
 
     def forward(self, motion):

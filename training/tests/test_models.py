@@ -1,5 +1,6 @@
-"""Model construction that training relies on: sparsebody starting from baseline (b), and
-a prior larger than the sparse encoder sharing only its latent."""
+"""Model construction that training relies on: sparsebody starting from baseline (b), a
+prior larger than the sparse encoder sharing only its latent, and the prior decoder's
+queries conditioned on the latent."""
 import unittest
 
 import torch
@@ -44,6 +45,26 @@ class PriorSize(unittest.TestCase):
         self.assertEqual(len(sparse.encoder.layers), 1)
         z = sparse(torch.randn(2, 60, 54))
         self.assertEqual(prior.decode(z).shape, (2, 60, 135))
+
+
+class PriorQueryLatent(unittest.TestCase):
+    def decoded(self, query_latent, z):
+        torch.manual_seed(1)
+        prior = MotionPrior(dict(ARCH, prior_layers=1, prior_query_latent=query_latent)).eval()
+        # Cross-attention is the default decoder's only way to read the latent: close it.
+        cross = prior.decoder.layers[0].multihead_attn.out_proj
+        with torch.no_grad():
+            cross.weight.zero_()
+            cross.bias.zero_()
+        return prior.decode(z)
+
+    def test_the_latent_reaches_the_queries_only_when_asked(self):
+        z = torch.randn(2, ARCH["d_model"])
+        z[1] *= 3.0
+        plain = self.decoded(0, z)
+        torch.testing.assert_close(plain[0], plain[1], rtol=0, atol=1e-6)
+        conditioned = self.decoded(1, z)
+        self.assertGreater((conditioned[0] - conditioned[1]).abs().max().item(), 1e-2)
 
 
 if __name__ == "__main__":
