@@ -43,6 +43,18 @@ class Dataset:
         return np.concatenate([self.rot6d[idx], rel], axis=-1)
 
 
+VALIDATION_SEED = 12345
+
+
+def validation_sampler(data):
+    """(sampler, split) for validation: the validation takes, or the training takes if a
+    dataset has none, drawn from a fixed seed. Each caller gets a fresh sampler, so what
+    it draws does not depend on what else drew before it (comparable validation losses
+    between runs that train different stages)."""
+    split = "validation" if len(data.split_clips("validation")) else "train"
+    return WindowSampler(data, split, VALIDATION_SEED), split
+
+
 class WindowSampler:
     """Random windows inside clips of one split. `causal_windows` gives, for a frame t,
     the 60 frames ending at t with the clip's first frame repeated before its start (the

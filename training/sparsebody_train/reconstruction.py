@@ -15,7 +15,7 @@ import os
 
 import torch
 
-from .data import Dataset, WindowSampler, to_tensor
+from .data import Dataset, to_tensor, validation_sampler
 from .losses import fk_from_6d
 from .models import MotionPrior, SparseEncoder
 from .train import load_checkpoint
@@ -76,8 +76,8 @@ def main(argv=None):
     arch = info["architecture"]
     prior = load_checkpoint(args.train, "prior", MotionPrior(arch)).eval()
     encoder = load_checkpoint(args.train, "encoder", SparseEncoder(arch)).eval()
-    split = "validation" if len(data.split_clips("validation")) else "train"
-    idx, clips = WindowSampler(data, split, 12345).causal_windows(args.windows)
+    sampler, split = validation_sampler(data)
+    idx, clips = sampler.causal_windows(args.windows)
     out = dict(reconstruction(data, prior, encoder, idx, clips), windows=args.windows, split=split)
     if args.fit_latent > 0:
         out["fitted_last_tick_mpjpe_cm"] = fitted_last_tick(data, prior, idx[:128], clips[:128],

@@ -23,7 +23,7 @@ import torch
 import torch.distributed as dist
 
 from . import losses
-from .data import Dataset, WindowSampler, to_tensor
+from .data import Dataset, WindowSampler, to_tensor, validation_sampler
 from .inference import embedding_source
 from .models import WINDOW, DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel, SparseEncoder
 
@@ -323,19 +323,18 @@ def main(argv=None):
                    "velocity_source": data.meta.get("velocity_source", "world")}, f, indent=1)
     os.replace(f"{info_path}.{os.getpid()}", info_path)
     train = WindowSampler(data, "train", args.seed * 1000 + run.rank)
-    val_split = "validation" if len(data.split_clips("validation")) else "train"
+    val, val_split = validation_sampler(data)
     if val_split == "train":
         run.log("train: warning: the dataset has no validation takes; validating on training takes")
-    val = WindowSampler(data, val_split, 12345)  # fixed draws: comparable validation losses
     stats = feature_statistics(data, train.clips)
     dev = run.device
     run.log(f"train: {len(train.clips)} train clips, {len(val.clips)} validation clips, "
             f"{data.features.shape[0]} ticks at {data.rate} Hz, {run.world} process(es)")
     val_fixed = {}
 
-    def fixed(key, make):
+    def fixed(key, make):  # make(a fresh validation sampler): the same draws in every run
         if key not in val_fixed:
-            val_fixed[key] = make()
+            val_fixed[key] = make(validation_sampler(data)[0])
         return val_fixed[key]
 
     def skel(clips):
@@ -349,7 +348,7 @@ def main(argv=None):
             m = to_tensor(data.motion(idx)).to(dev)
             rec, _ = prior(m)
             return losses.motion_losses(rec, m, skel(clips))
-        vb = fixed("prior", lambda: val.sequences(256, arch["window"]))
+        vb = fixed("prior", lambda v: v.sequences(256, arch["window"]))
 
         def prior_val():
             m = to_tensor(data.motion(vb[0])).to(dev)
@@ -374,7 +373,7 @@ def main(argv=None):
             latent = ((z - z_true) ** 2).mean()
             parts["latent"] = latent.item()
             return rec_loss + 0.1 * latent, parts
-        vb = fixed("encoder", lambda: val.causal_windows(256))
+        vb = fixed("encoder", lambda v: v.causal_windows(256))
         Stage(run, "encoder", args.out, enc, minutes["encoder"], args.resume).train(
             lambda: enc_losses(*train.causal_windows(BATCH["encoder"])), lambda: enc_losses(*vb))
 
@@ -432,7 +431,7 @@ def main(argv=None):
             first_scored = np.where(at_start, lead, BURN_IN)
             scored = torch.from_numpy(valid & (np.arange(idx.shape[1])[None] >= first_scored[:, None])).to(dev)
             return losses.sequence_losses(pred, true, skel(clips), velocity_weight, scored)
-        vb = fixed(f"seq{lead}", lambda: val.sequences(128, SEQ_LENGTH, at_start_share, lead))
+        vb = fixed(f"seq{lead}", lambda v: v.sequences(128, SEQ_LENGTH, at_start_share, lead))
         if tuned_encoder:  # a quarter of it: each window costs ~30 encoder passes
             vb = tuple(a[:32] for a in vb)
         Stage(run, name, args.out, model, minutes[name], args.resume).train(
@@ -451,7 +450,7 @@ def main(argv=None):
             pred = ap(to_tensor(data.features[idx]).to(dev))
             true = to_tensor(data.rot6d[idx[:, -1]]).to(dev)
             return losses.avatarposer_losses(pred, true, skel(clips))
-        vb = fixed("ap", lambda: val.causal_windows(256, arch["ap_window"]))
+        vb = fixed("ap", lambda v: v.causal_windows(256, arch["ap_window"]))
         Stage(run, name, args.out, ap, minutes[name], args.resume).train(
             lambda f=ap_losses, n=name: f(*train.causal_windows(BATCH[n], arch["ap_window"])),
             lambda f=ap_losses: f(*vb))

@@ -3,7 +3,7 @@ import unittest
 
 import numpy as np
 
-from sparsebody_train.data import WindowSampler
+from sparsebody_train.data import WindowSampler, validation_sampler
 from sparsebody_train.train import BURN_IN, stream_start_fraction
 
 
@@ -70,6 +70,24 @@ class StreamStartShare(unittest.TestCase):
     def test_only_short_clips_train_from_their_start(self):
         data = Clips([10, 40, 60])
         self.assertAlmostEqual(stream_start_fraction(data, data.split_clips("train"), 90, 15), 1.0)
+
+
+
+class ValidationDraws(unittest.TestCase):
+    def test_the_same_whatever_drew_before(self):
+        data = Clips([100, 150, 120])
+        data.clip_split[1:] = 1
+        first, split = validation_sampler(data)
+        self.assertEqual(split, "validation")
+        first.causal_windows(64)  # another stage's draws, as in a run of several stages
+        again = validation_sampler(data)[0].sequences(16, 90, 0.5, 15)
+        fresh = validation_sampler(data)[0].sequences(16, 90, 0.5, 15)
+        for a, b in zip(again, fresh):
+            np.testing.assert_array_equal(a, b)
+        self.assertTrue(set(again[1]) <= {1, 2})
+
+    def test_training_takes_when_there_is_no_validation_take(self):
+        self.assertEqual(validation_sampler(Clips([100]))[1], "train")
 
 
 if __name__ == "__main__":
