@@ -4,33 +4,29 @@
 #   bash scripts/train-ablations.sh BVH_DIR [WORK_DIR] [ABLATIONS]
 # WORK_DIR is train-all.sh's (its dataset, prior, sparse encoder and embeddings are reused).
 # ABLATIONS, comma-separated, run one after another (default: all of them):
-#   reference            the default settings at the ablation budget
-#   no-velocity-loss     without the MPJVE term of the loss
-#   normalised-velocity  velocity features from the normalised positions (its own dataset
-#                        export and sparse encoder; the prior does not see features)
-#   encoder-tuning       the second training phase (sparsebody_tune) with the encoder trained
-#                        too, end to end, from WORK_DIR's first phase; compare with
-#                        train-all.sh's own sparsebody_tune (WORK_DIR/eval.json)
-#   embedding-from-baseline
-#                        what the embedding adds, paired: sparsebody_tune starts from the
-#                        baseline LSTM's first phase (WORK_DIR/lstm.ckpt) with the
-#                        embedding's input weights at zero, so it differs from train-all.sh's
-#                        lstm_tune only by the embedding; compare with WORK_DIR/eval.json's lstm
-#   longer-prior         its own prior and sparse encoder at ABLATION_PRIOR_MINUTES, default
-#                        sizes, then as embedding-from-baseline
-#   larger-prior         the same with a larger prior (4 + 4 layers, feed-forward 256; the
-#                        sparse encoder and the latent keep their run-time sizes)
-#   wider-latent         as longer-prior with a latent of 128 (d_model 128 for the prior and
-#                        the sparse encoder, feed-forward 256): the encoder costs about twice
+#   reference            ours with a first phase of its own (the sparsebody stage, from
+#                        scratch, with the embedding) at the ablation budget
+#   no-velocity-loss     the same without the MPJVE term of the loss
+#   normalised-velocity  the same with velocity features from the normalised positions (its
+#                        own dataset export and sparse encoder; the prior does not see
+#                        features)
+#   encoder-tuning       ours (sparsebody_tune from WORK_DIR's lstm.ckpt) with the encoder
+#                        trained too, end to end; compare with WORK_DIR/eval.json's sparsebody
+#   plain-queries        its own prior and sparse encoder (ABLATION_PRIOR_MINUTES) whose
+#                        decoder queries are the positions alone (prior_query_latent=0, as
+#                        MotionCLIP), then ours as train-all.sh trains it; compare with
+#                        WORK_DIR/eval.json's sparsebody and lstm
+#   larger-prior         plain-queries with a larger prior (4 + 4 layers, feed-forward 256;
+#                        the sparse encoder and the latent keep their run-time sizes)
+#   wider-latent         plain-queries with a latent of 128 (d_model 128 for the prior and the
+#                        sparse encoder, feed-forward 256): the encoder costs about twice
 #                        the run time per tick
-#   query-latent         as longer-prior with the prior decoder's queries conditioned on the
-#                        latent (prior_query_latent=1; the prior never runs at run time)
 #   encoder-focus        its own sparse encoder (ABLATION_MINUTES' encoder budget) whose
 #                        reconstruction loss favours the window's last ticks
-#                        (--encoder-focus 3), then as embedding-from-baseline
+#                        (--encoder-focus 3), from WORK_DIR's prior, then ours
 # Budgets: ABLATION_MINUTES (default "encoder=12,sparsebody=20"; sparsebody_tune keeps
-# train-all.sh's 15), ABLATION_PRIOR_MINUTES (default "prior=25,encoder=15"). Each run ends with
-# WORK_DIR/ablations/NAME/eval.json, from the C++ evaluation on the validation takes.
+# train-all.sh's 15), ABLATION_PRIOR_MINUTES (default "prior=20,encoder=15", train-all.sh's).
+# Each run ends with WORK_DIR/ablations/NAME/eval.json, from the C++ evaluation on the validation takes.
 # Paths are taken relative to where it is run, as train-all.sh's; WORK_DIR defaults to the
 # repository's build/train.
 set -euo pipefail
@@ -41,9 +37,9 @@ work=${2:+$(realpath -m "$2")}
 cli=${SPARSEBODY_CLI:+$(realpath -m "$SPARSEBODY_CLI")}
 cd "$(dirname "$0")/.."
 work=$(realpath -m "${work:-build/train}")
-ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning,embedding-from-baseline,longer-prior,larger-prior,wider-latent,query-latent,encoder-focus}
+ablations=${3:-reference,no-velocity-loss,normalised-velocity,encoder-tuning,plain-queries,larger-prior,wider-latent,encoder-focus}
 minutes=${ABLATION_MINUTES:-encoder=12,sparsebody=20}
-prior_minutes=${ABLATION_PRIOR_MINUTES:-prior=25,encoder=15}
+prior_minutes=${ABLATION_PRIOR_MINUTES:-prior=20,encoder=15}
 cli=${cli:-./build/release/cli/sparsebody}
 [ -x "$cli" ] || { cmake --preset release && cmake --build --preset release -j"$(nproc)"; }
 cli=$(realpath "$cli")
@@ -91,32 +87,25 @@ print(" ".join(args + (["--no-yaw"] if m.get("random_yaw") == "false" else [])))
       train "$dir" "$data" encoder,embeddings,sparsebody
       ;;
     encoder-tuning)
-      need sparsebody.ckpt
-      cp -n "$work/prior.ckpt" "$work/encoder.ckpt" "$work/embeddings.npy" "$work/sparsebody.ckpt" "$dir/"
-      train "$dir" "$work/data.safetensors" sparsebody_tune --tune-encoder
-      ;;
-    embedding-from-baseline)
       need lstm.ckpt
-      cp -n "$work/prior.ckpt" "$work/encoder.ckpt" "$work/embeddings.npy" "$work/lstm.ckpt" "$dir/"
-      train "$dir" "$work/data.safetensors" sparsebody_tune --sparsebody-from lstm
+      cp -n "$work/prior.ckpt" "$work/encoder.ckpt" "$work/lstm.ckpt" "$dir/"
+      train "$dir" "$work/data.safetensors" sparsebody_tune --tune-encoder
       ;;
     encoder-focus)
       need lstm.ckpt
       cp -n "$work/prior.ckpt" "$work/lstm.ckpt" "$dir/"
-      train "$dir" "$work/data.safetensors" encoder,embeddings,sparsebody_tune --sparsebody-from lstm \
-        --encoder-focus 3
+      train "$dir" "$work/data.safetensors" encoder,embeddings,sparsebody_tune --encoder-focus 3
       ;;
-    longer-prior | larger-prior | wider-latent | query-latent)
+    plain-queries | larger-prior | wider-latent)
       need lstm.ckpt
       cp -n "$work/lstm.ckpt" "$dir/"
       case "$name" in
-        longer-prior) size=() ;;
-        larger-prior) size=(--arch prior_layers=4,prior_ff=256) ;;
-        wider-latent) size=(--arch d_model=128,ff=256,prior_ff=256) ;;
-        query-latent) size=(--arch prior_query_latent=1) ;;
+        plain-queries) size=prior_query_latent=0 ;;
+        larger-prior) size=prior_query_latent=0,prior_layers=4,prior_ff=256 ;;
+        wider-latent) size=prior_query_latent=0,d_model=128,ff=256,prior_ff=256 ;;
       esac
       minutes="$minutes,$prior_minutes" train "$dir" "$work/data.safetensors" \
-        prior,encoder,embeddings,sparsebody_tune --sparsebody-from lstm "${size[@]}"
+        prior,encoder,embeddings,sparsebody_tune --arch "$size"
       ;;
     *)
       echo "train-ablations: unknown ablation '$name'" >&2

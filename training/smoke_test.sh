@@ -15,7 +15,10 @@ done
 "$cli" dataset --bvh "$work/bvh" --out "$work/data.safetensors" --augmentations 1 --validation-fraction 0.5
 cd "$here"
 /usr/bin/python3 -m sparsebody_train.train --data "$work/data.safetensors" --out "$work/train" \
-  --minutes prior=0.05,encoder=0.05,sparsebody=0.05,sparsebody_tune=0.05,lstm=0.05,lstm_tune=0.05,avatarposer=0.05,avatarposer_tune=0.05
+  --minutes prior=0.05,encoder=0.05,sparsebody_tune=0.05,lstm=0.05,lstm_tune=0.05,avatarposer=0.05,avatarposer_tune=0.05
+# The default stages are the shipped recipe: ours has no first phase of its own.
+test ! -e "$work/train/sparsebody.ckpt"
+grep -q '"prior_query_latent": 1' "$work/train/architecture.json"
 /usr/bin/python3 -m sparsebody_train.train --data "$work/data.safetensors" --out "$work/train" \
   --stages lstm --minutes lstm=0.08 --resume
 /usr/bin/python3 -m sparsebody_train.export --train "$work/train" --out "$work/weights"
@@ -45,15 +48,16 @@ ln -s "$work/data.safetensors" "$work/train/data.safetensors"
 SPARSEBODY_CLI="$cli" ABLATION_MINUTES=encoder=0.03,sparsebody=0.03,sparsebody_tune=0.03 \
   ABLATION_PRIOR_MINUTES=prior=0.03,encoder=0.03 \
   bash "$here/../scripts/train-ablations.sh" "$work/bvh" "$work/train"
-for a in reference no-velocity-loss normalised-velocity encoder-tuning embedding-from-baseline \
-         longer-prior larger-prior wider-latent query-latent encoder-focus; do
+for a in reference no-velocity-loss normalised-velocity encoder-tuning plain-queries \
+         larger-prior wider-latent encoder-focus; do
   grep -q mpjpe_cm "$work/train/ablations/$a/eval.json"
 done
 grep -q '"prior_layers": 4' "$work/train/ablations/larger-prior/architecture.json"
-grep -q '"prior_layers": 2' "$work/train/ablations/longer-prior/architecture.json"
+grep -q '"prior_layers": 2' "$work/train/ablations/plain-queries/architecture.json"
 grep -q '"d_model": 128' "$work/train/ablations/wider-latent/architecture.json"
-grep -q '"prior_query_latent": 1' "$work/train/ablations/query-latent/architecture.json"
-grep -q '"prior_query_latent": 0' "$work/train/ablations/longer-prior/architecture.json"
+for a in plain-queries larger-prior wider-latent; do
+  grep -q '"prior_query_latent": 0' "$work/train/ablations/$a/architecture.json"
+done
 # What the prior and the sparse path reconstruct (the model card's diagnosis of the embedding).
 /usr/bin/python3 -m sparsebody_train.reconstruction --train "$work/train" --windows 16 --json \
   --fit-latent 3 > "$work/reconstruction.json"

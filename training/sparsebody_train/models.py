@@ -17,11 +17,11 @@ DEFAULT_ARCH = {
     # The prior's own depth and width: only its latent (d_model) is shared with the sparse
     # encoder, and the prior never runs at run time, so it may be larger than the encoder.
     "prior_layers": 2, "prior_ff": 128,
-    # 1: the prior decoder's queries are the positions plus the latent. With the latent as
-    # the only memory token, cross-attention gives every query the same vector, so the
-    # latent reaches the first layer's self-attention not at all; adding it to the
-    # queries lets every layer condition on it.
-    "prior_query_latent": 0,
+    # 1: the prior decoder's queries are the positions plus the latent (0: the positions
+    # alone, as MotionCLIP). With the latent as the only memory token, cross-attention
+    # gives every query the same vector, so the latent reaches the first layer's
+    # self-attention not at all; adding it to the queries lets every layer condition on it.
+    "prior_query_latent": 1,
     "me_mapped": 64, "lstm_hidden": 128, "lstm_layers": 3, "lstm_dropout": 0.2,
     "me_cadence": 3,
     # At a stream's start the LSTM first runs this many ticks on a copy of the first tick

@@ -1,8 +1,8 @@
 """Trains every network on a dataset exported by `sparsebody dataset`.
 
     /usr/bin/python3 -m sparsebody_train.train --data DATA.safetensors --out DIR \
-        [--stages prior,encoder,embeddings,sparsebody,sparsebody_tune,lstm,lstm_tune,
-                  avatarposer,avatarposer_tune] [--minutes ...] [--resume]
+        [--stages prior,encoder,embeddings,lstm,sparsebody_tune,lstm_tune,avatarposer,
+                  avatarposer_tune] [--minutes ...] [--resume]
 
 Each stage trains for a wall-clock budget (fits a 2-core machine), checkpoints every few
 minutes and at its end, and `--resume` continues where a stage stopped. A *_tune stage
@@ -27,13 +27,19 @@ from .data import Dataset, WindowSampler, to_tensor, validation_sampler
 from .inference import embedding_source
 from .models import WINDOW, DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel, SparseEncoder
 
-STAGES = ["prior", "encoder", "embeddings", "sparsebody", "sparsebody_tune", "lstm", "lstm_tune",
+# In the order they run, whatever the order --stages names them in.
+STAGES = ["prior", "encoder", "embeddings", "lstm", "sparsebody", "sparsebody_tune", "lstm_tune",
           "avatarposer", "avatarposer_tune"]
+# What a run trains unless --stages says otherwise: the shipped recipe. Ours has no first
+# phase of its own: sparsebody_tune starts from the baseline LSTM's (--sparsebody-from), so
+# the two differ only by the embedding; the sparsebody stage is for --sparsebody-from
+# sparsebody and the ablations.
+DEFAULT_STAGES = [s for s in STAGES if s != "sparsebody"]
 # The *_tune stages are a second phase of a model's training, restarted at a low learning
 # rate; every learnt model gets the same minutes, so they stay compared at equal training
 # time. With --tune-encoder, sparsebody's trains its encoder too (end to end, the embedding
 # computed in the forward pass on the runtime's schedule; ~30 encoder passes per window).
-DEFAULT_MINUTES = {"prior": 14, "encoder": 12, "embeddings": 0, "sparsebody": 45,
+DEFAULT_MINUTES = {"prior": 20, "encoder": 15, "embeddings": 0, "sparsebody": 45,
                    "sparsebody_tune": 15, "lstm": 45, "lstm_tune": 15, "avatarposer": 45,
                    "avatarposer_tune": 15}
 BATCH = {"prior": 64, "encoder": 64, "sparsebody": 32, "sparsebody_tune": 32, "lstm": 32,
@@ -278,7 +284,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", required=True)
     p.add_argument("--out", required=True)
-    p.add_argument("--stages", default=",".join(STAGES))
+    p.add_argument("--stages", default=",".join(DEFAULT_STAGES),
+                   help=f"comma-separated, any of {', '.join(STAGES)}; they run in that order")
     p.add_argument("--minutes", default="", help="per-stage budgets, e.g. prior=8,lstm=10")
     p.add_argument("--resume", action="store_true")
     p.add_argument("--threads", type=int, default=1,
@@ -288,9 +295,10 @@ def main(argv=None):
     p.add_argument("--no-velocity-loss", action="store_true", help="ablation: drop the MPJVE term")
     p.add_argument("--tune-encoder", action="store_true",
                    help="ablation: sparsebody_tune trains the encoder with the LSTM, end to end")
-    p.add_argument("--sparsebody-from", choices=["sparsebody", "lstm"], default="sparsebody",
-                   help="first phase sparsebody_tune starts from: its own (sparsebody stage) or "
-                        "the baseline LSTM's (lstm stage), the embedding's input weights at zero")
+    p.add_argument("--sparsebody-from", choices=["lstm", "sparsebody"], default="lstm",
+                   help="first phase sparsebody_tune starts from: the baseline LSTM's (lstm "
+                        "stage; default), the embedding's input weights at zero, or its own "
+                        "(sparsebody stage)")
     p.add_argument("--encoder-focus", type=float, default=0.0, metavar="TICKS",
                    help="the sparse encoder's reconstruction weights a window's ticks by "
                         "exp(-age / TICKS), favouring its last (0: every tick alike)")
@@ -387,8 +395,8 @@ def main(argv=None):
         dist.barrier()
 
     velocity_weight = 0.0 if args.no_velocity_loss else 1.0
-    for name, use_me, tune in (("sparsebody", True, False), ("sparsebody_tune", True, True),
-                               ("lstm", False, False), ("lstm_tune", False, True)):
+    for name, use_me, tune in (("lstm", False, False), ("sparsebody", True, False),
+                               ("sparsebody_tune", True, True), ("lstm_tune", False, True)):
         if name not in stages:
             continue
         sequence = SequenceModel(arch, use_embedding=use_me)

@@ -51,7 +51,7 @@ class PriorQueryLatent(unittest.TestCase):
     def decoded(self, query_latent, z):
         torch.manual_seed(1)
         prior = MotionPrior(dict(ARCH, prior_layers=1, prior_query_latent=query_latent)).eval()
-        # Cross-attention is the default decoder's only way to read the latent: close it.
+        # Cross-attention is the plain decoder's only way to read the latent: close it.
         cross = prior.decoder.layers[0].multihead_attn.out_proj
         with torch.no_grad():
             cross.weight.zero_()
