@@ -9,7 +9,8 @@
 # "prior=20,encoder=15,lstm=45,sparsebody_tune=15,lstm_tune=15,avatarposer=45,
 # avatarposer_tune=15"; TRAIN_SEED, default 1, seeds every stage. Then it exports the weight
 # files into model/weights and evaluates every model on the validation takes. Re-running
-# resumes from the checkpoints in WORK_DIR.
+# resumes from the checkpoints in WORK_DIR; one built from another architecture than the
+# run's stops it (train.py names the --arch it needs).
 # Two single-threaded processes train side by side, about 105 minutes in all (prior,
 # encoder and embeddings while the LSTM's first phase trains; then AvatarPoser on one core
 # and the two tune stages one after the other on the other): on these small networks one

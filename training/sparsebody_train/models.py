@@ -31,6 +31,14 @@ DEFAULT_ARCH = {
 }
 
 
+def built_from(arch, keys, **effective):
+    """What a network records of the architecture it was built from: the values that decide
+    what it computes (not the dropout rates, which only train it). train.py saves them in
+    every checkpoint and checks them when one is loaded, since some (heads,
+    prior_query_latent) change no weight's shape."""
+    return {k: arch[k] for k in keys} | effective
+
+
 class FeatureNorm(nn.Module):
     """Standardises the 54 features with training-set statistics (positions in metres,
     velocities in metres per tick and near-identity 6D differ by orders of magnitude).
@@ -93,6 +101,8 @@ class MotionPrior(nn.Module):
         layers = arch.get("prior_layers", arch["encoder_layers"])
         ff = arch.get("prior_ff", arch["ff"])
         self.query_latent = bool(arch.get("prior_query_latent", 0))
+        self.built_from = built_from(arch, ("window", "d_model", "heads"), prior_layers=layers,
+                                     prior_ff=ff, prior_query_latent=int(self.query_latent))
         self.encoder = WindowEncoder(MOTION, dict(arch, encoder_layers=layers, ff=ff))
         self.register_buffer("queries", sinusoidal(arch["window"], d), persistent=False)
         layer = nn.TransformerDecoderLayer(d, arch["heads"], ff, arch["dropout"],
@@ -116,6 +126,7 @@ class SparseEncoder(nn.Module):
 
     def __init__(self, arch):
         super().__init__()
+        self.built_from = built_from(arch, ("window", "d_model", "heads", "ff", "encoder_layers"))
         self.feature_norm = FeatureNorm()
         self.encoder = WindowEncoder(FEATURES, arch)
 
@@ -134,6 +145,8 @@ class SequenceModel(nn.Module):
     def __init__(self, arch, use_embedding=True):
         super().__init__()
         self.use_embedding = use_embedding
+        self.built_from = built_from(arch, ("lstm_hidden", "lstm_layers") +
+                                     (("d_model", "me_mapped") if use_embedding else ()))
         extra = arch["me_mapped"] if use_embedding else 0
         self.feature_norm = FeatureNorm()
         if use_embedding:
@@ -175,6 +188,7 @@ class AvatarPoser(nn.Module):
     def __init__(self, arch):
         super().__init__()
         d = arch["ap_d_model"]
+        self.built_from = built_from(arch, ("ap_d_model", "ap_heads", "ap_ff", "ap_layers"))
         self.feature_norm = FeatureNorm()
         self.input = nn.Linear(FEATURES, d)
         layer = nn.TransformerEncoderLayer(d, arch["ap_heads"], arch["ap_ff"], arch["dropout"],

@@ -6,8 +6,9 @@
 
 Each stage trains for a wall-clock budget (fits a 2-core machine), checkpoints every few
 minutes and at its end, and `--resume` continues where a stage stopped. A *_tune stage
-continues its model's first phase at a low learning rate; export prefers its checkpoint. Progress lines give
-loss and ETA; loss curves go to DIR/<stage>_loss.csv and .png. Under torchrun the same script
+continues a first phase at a low learning rate (sparsebody_tune the baseline LSTM's, with
+the motion embedding added; see --sparsebody-from); export prefers its checkpoint. Progress
+lines give loss and ETA; loss curves go to DIR/<stage>_loss.csv and .png. Under torchrun the same script
 runs data-parallel (DistributedDataParallel, gloo or nccl): each rank draws its own batches,
 rank 0 writes checkpoints and logs.
 """
@@ -77,10 +78,35 @@ def unwrap(m):
     return m.module if hasattr(m, "module") else m
 
 
+def architecture_of(model):
+    """The architecture every network in `model` was built from (models.built_from)."""
+    out = {}
+    for m in unwrap(model).modules():
+        out.update(getattr(m, "built_from", {}))
+    return out
+
+
+def check_architecture(path, checkpoint, model):
+    """Stops when a checkpoint's networks were built from another architecture than
+    `model`'s: loading the weights alone would not notice where no shape differs, e.g. a
+    work folder of older code resumed under newer defaults."""
+    saved = checkpoint.get("architecture")
+    if saved is None:
+        print(f"train: warning: {path} does not record its architecture (written by an older "
+              f"train.py); assuming it matches this run's", file=sys.stderr)
+        return
+    wanted = architecture_of(model)
+    differ = [k for k, v in wanted.items() if k in saved and saved[k] != v]
+    if differ:
+        sys.exit(f"train: {path} was trained with {', '.join(f'{k}={saved[k]}' for k in differ)}"
+                 f" but this run builds {', '.join(f'{k}={wanted[k]}' for k in differ)}; pass "
+                 f"--arch {','.join(f'{k}={saved[k]}' for k in differ)} to use it, or another --out")
+
+
 class Stage:
     """Time-budgeted training loop with cosine learning rate, checkpoints and curves."""
 
-    def __init__(self, run, name, out, model, minutes, resume, extra_state=None):
+    def __init__(self, run, name, out, model, minutes, resume):
         self.run, self.name, self.out, self.model = run, name, out, model
         self.budget = minutes * 60.0
         self.opt = torch.optim.Adam(model.parameters(), lr=LR[name])
@@ -88,6 +114,7 @@ class Stage:
         self.path = os.path.join(out, f"{name}.ckpt")
         if resume and os.path.exists(self.path):
             ck = torch.load(self.path, map_location="cpu")
+            check_architecture(self.path, ck, model)
             unwrap(model).load_state_dict(ck["model"])
             self.opt.load_state_dict(ck["optimizer"])
             self.step, self.elapsed, self.curve = ck["step"], ck["elapsed"], ck["curve"]
@@ -135,7 +162,8 @@ class Stage:
             return
         tmp = self.path + ".tmp"
         torch.save({"model": unwrap(self.model).state_dict(), "optimizer": self.opt.state_dict(),
-                    "step": self.step, "elapsed": self.elapsed, "curve": self.curve}, tmp)
+                    "step": self.step, "elapsed": self.elapsed, "curve": self.curve,
+                    "architecture": architecture_of(self.model)}, tmp)
         os.replace(tmp, self.path)
 
     def write_curve(self):
@@ -197,7 +225,9 @@ def load_checkpoint(out, name, model):
     path = os.path.join(out, f"{name}.ckpt")
     if not os.path.exists(path):
         sys.exit(f"train: stage '{name}' has no checkpoint in {out}; train it first")
-    model.load_state_dict(torch.load(path, map_location="cpu")["model"])
+    checkpoint = torch.load(path, map_location="cpu")
+    check_architecture(path, checkpoint, model)
+    model.load_state_dict(checkpoint["model"])
     return model
 
 
