@@ -12,13 +12,17 @@ import os
 import numpy as np
 import torch
 
-from . import safetensors_io
+from . import checkpoints, safetensors_io
 from .inference import body_from_6d, predict_avatarposer, predict_lstm, predict_sparsebody
 from .models import DEFAULT_ARCH, AvatarPoser, SequenceModel, SparseEncoder
 
 FORMAT_VERSION = 1
 FEATURE_VERSION = 1
 MODELS = ("sparsebody", "lstm", "avatarposer")
+# architecture.json is what the last train.py run in the folder was given.
+ARCHITECTURE_JSON = ("the folder's architecture.json builds",
+                     "the folder holds checkpoints of more than one architecture; export "
+                     "from one whose every stage was trained with --arch {arch}")
 
 
 def build(kind, arch):
@@ -95,22 +99,21 @@ def export_trained(train_dir, out_dir):
     info = json.load(open(os.path.join(train_dir, "architecture.json")))
     arch = info["architecture"]
     os.makedirs(out_dir, exist_ok=True)
-    checkpoints = {"sparsebody": {"encoder": "encoder", "sequence": "sparsebody"},
+    stage_checkpoints = {"sparsebody": {"encoder": "encoder", "sequence": "sparsebody"},
                    "lstm": {"sequence": "lstm"}, "avatarposer": {"avatarposer": "avatarposer"}}
     for kind in MODELS:
         parts = build(kind, arch)
         tuned = os.path.join(train_dir, f"{kind}_tune.ckpt")
-        missing = [c for c in checkpoints[kind].values() if not os.path.exists(os.path.join(train_dir, c + ".ckpt"))]
+        missing = [c for c in stage_checkpoints[kind].values() if not os.path.exists(os.path.join(train_dir, c + ".ckpt"))]
         if os.path.exists(tuned):  # the tune stage's module holds every part, by prefix
-            torch.nn.ModuleDict(parts).load_state_dict(torch.load(tuned, map_location="cpu")["model"])
+            checkpoints.load(tuned, torch.nn.ModuleDict(parts), ARCHITECTURE_JSON)
             print(f"export: {kind} from {tuned}")
         elif missing:
             print(f"export: skipping {kind}: no checkpoint for {', '.join(missing)}")
             continue
         else:
-            for prefix, ck in checkpoints[kind].items():
-                state = torch.load(os.path.join(train_dir, ck + ".ckpt"), map_location="cpu")["model"]
-                parts[prefix].load_state_dict(state)
+            for prefix, ck in stage_checkpoints[kind].items():
+                checkpoints.load(os.path.join(train_dir, ck + ".ckpt"), parts[prefix], ARCHITECTURE_JSON)
         path = os.path.join(out_dir, f"{kind}.safetensors")
         safetensors_io.write(path, tensors_of(parts),
                              metadata(kind, arch, info["rate_hz"], info.get("data_hash"),

@@ -23,7 +23,8 @@ import numpy as np
 import torch
 import torch.distributed as dist
 
-from . import losses
+from . import checkpoints, losses
+from .checkpoints import architecture_of, unwrap
 from .data import Dataset, WindowSampler, to_tensor, validation_sampler
 from .inference import embedding_source
 from .models import WINDOW, DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel, SparseEncoder
@@ -74,35 +75,6 @@ class Run:
             print(*args, flush=True)
 
 
-def unwrap(m):
-    return m.module if hasattr(m, "module") else m
-
-
-def architecture_of(model):
-    """The architecture every network in `model` was built from (models.built_from)."""
-    out = {}
-    for m in unwrap(model).modules():
-        out.update(getattr(m, "built_from", {}))
-    return out
-
-
-def check_architecture(path, checkpoint, model):
-    """Stops when a checkpoint's networks were built from another architecture than
-    `model`'s: loading the weights alone would not notice where no shape differs, e.g. a
-    work folder of older code resumed under newer defaults."""
-    saved = checkpoint.get("architecture")
-    if saved is None:
-        print(f"train: warning: {path} does not record its architecture (written by an older "
-              f"train.py); assuming it matches this run's", file=sys.stderr)
-        return
-    wanted = architecture_of(model)
-    differ = [k for k, v in wanted.items() if k in saved and saved[k] != v]
-    if differ:
-        sys.exit(f"train: {path} was trained with {', '.join(f'{k}={saved[k]}' for k in differ)}"
-                 f" but this run builds {', '.join(f'{k}={wanted[k]}' for k in differ)}; pass "
-                 f"--arch {','.join(f'{k}={saved[k]}' for k in differ)} to use it, or another --out")
-
-
 class Stage:
     """Time-budgeted training loop with cosine learning rate, checkpoints and curves."""
 
@@ -113,9 +85,7 @@ class Stage:
         self.step, self.elapsed, self.curve = 0, 0.0, []
         self.path = os.path.join(out, f"{name}.ckpt")
         if resume and os.path.exists(self.path):
-            ck = torch.load(self.path, map_location="cpu")
-            check_architecture(self.path, ck, model)
-            unwrap(model).load_state_dict(ck["model"])
+            ck = checkpoints.load(self.path, model)
             self.opt.load_state_dict(ck["optimizer"])
             self.step, self.elapsed, self.curve = ck["step"], ck["elapsed"], ck["curve"]
             run.log(f"[{name}] resumed at step {self.step}, {self.elapsed / 60:.1f} of "
@@ -225,9 +195,7 @@ def load_checkpoint(out, name, model):
     path = os.path.join(out, f"{name}.ckpt")
     if not os.path.exists(path):
         sys.exit(f"train: stage '{name}' has no checkpoint in {out}; train it first")
-    checkpoint = torch.load(path, map_location="cpu")
-    check_architecture(path, checkpoint, model)
-    model.load_state_dict(checkpoint["model"])
+    checkpoints.load(path, model)
     return model
 
 

@@ -3,7 +3,9 @@ into a network built otherwise stops with a clear message even where no weight's
 differs."""
 import contextlib
 import io
+import json
 import os
+import shutil
 import tempfile
 import unittest
 
@@ -11,7 +13,9 @@ import torch
 
 from sparsebody_train.models import (DEFAULT_ARCH, AvatarPoser, MotionPrior, SequenceModel,
                                      SparseEncoder)
-from sparsebody_train.train import TunedSequence, architecture_of, load_checkpoint
+from sparsebody_train.checkpoints import architecture_of
+from sparsebody_train.export import export_trained
+from sparsebody_train.train import TunedSequence, load_checkpoint
 
 ARCH = dict(DEFAULT_ARCH, d_model=8, heads=2, ff=16, encoder_layers=1, me_mapped=4,
             lstm_hidden=6, lstm_layers=2, prior_layers=1, prior_ff=12, ap_d_model=8,
@@ -63,9 +67,7 @@ class LoadCheckpoint(unittest.TestCase):
         self.dir = tempfile.mkdtemp()
 
     def tearDown(self):
-        for f in os.listdir(self.dir):
-            os.remove(os.path.join(self.dir, f))
-        os.rmdir(self.dir)
+        shutil.rmtree(self.dir)
 
     def save(self, name, model, record=True):
         ck = {"model": model.state_dict()}
@@ -99,6 +101,16 @@ class LoadCheckpoint(unittest.TestCase):
         with contextlib.redirect_stderr(err):
             load_checkpoint(self.dir, "encoder", SparseEncoder(ARCH))
         self.assertIn("does not record its architecture", err.getvalue())
+
+    def test_export_stops_where_architecture_json_differs_from_a_checkpoint(self):
+        # ap_heads changes no shape: the weight file would carry the wrong head count
+        self.save("avatarposer", AvatarPoser(ARCH))
+        with open(os.path.join(self.dir, "architecture.json"), "w") as f:
+            json.dump({"architecture": dict(ARCH, ap_heads=4), "rate_hz": 30.0}, f)
+        with self.assertRaises(SystemExit) as stop:
+            export_trained(self.dir, os.path.join(self.dir, "weights"))
+        self.assertIn("avatarposer.ckpt was trained with ap_heads=2", str(stop.exception.code))
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "weights", "avatarposer.safetensors")))
 
 
 if __name__ == "__main__":
