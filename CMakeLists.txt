@@ -40,12 +40,15 @@ function(sparsebody_library name)
   target_link_libraries(${name} PRIVATE sparsebody_warnings)
 endfunction()
 
-# Data flow, left to right: core <- sim <- pipeline <- model <- cli; dataset (training
-# export) joins sim and pipeline; eval runs models on dataset or simulated takes.
+# Data flow, left to right: core <- mocap <- drivers (sources) ; core <- pipeline <- model
+# <- tracker (the streaming seam: samples in, bodies out) <- cli. dataset (training export)
+# and eval run the tracker over simulated devices for mocap takes.
 add_subdirectory(core)
-add_subdirectory(sim)
+add_subdirectory(mocap)
+add_subdirectory(drivers)
 add_subdirectory(pipeline)
 add_subdirectory(model)
+add_subdirectory(tracker)
 add_subdirectory(dataset)
 add_subdirectory(eval)
 add_subdirectory(cli)

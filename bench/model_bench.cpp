@@ -3,20 +3,21 @@
 // LSTM-only path as the in-run baseline. `sparsebody bench` adds p50/p99 and PyTorch.
 #include <benchmark/benchmark.h>
 
-#include "model/body_estimator.hpp"
-#include "sim/random.hpp"
+#include "model/body_stream.hpp"
+#include "core/random.hpp"
 
 namespace sparsebody {
 namespace {
 
 void run(benchmark::State& state, const char* model, int cadence) {
-  auto est = BodyEstimator::load(std::string(SPARSEBODY_SOURCE_DIR) + "/model/weights/" + model + ".safetensors",
-                                 Skeleton::standard());
-  if (!est) {
-    state.SkipWithError(est.error().message.c_str());
+  auto loaded =
+      BodyModel::load(std::string(SPARSEBODY_SOURCE_DIR) + "/model/weights/" + model + ".safetensors");
+  if (!loaded) {
+    state.SkipWithError(loaded.error().message.c_str());
     return;
   }
-  if (cadence > 0) est.value().set_embedding_cadence(cadence);
+  BodyStream stream(loaded.value(), Skeleton::standard());
+  if (cadence > 0) stream.set_embedding_cadence(cadence);
   Random rng(1);
   std::vector<FeatureFrame> x(600);
   for (auto& f : x)
@@ -24,7 +25,7 @@ void run(benchmark::State& state, const char* model, int cadence) {
   BodyPose pose;
   std::size_t i = 0;
   for (auto _ : state) {
-    est.value().push(x[i++ % x.size()], Vec3(0, 1.6, 0), true, pose);
+    stream.push(x[i++ % x.size()], Vec3(0, 1.6, 0), true, pose);
     benchmark::DoNotOptimize(pose.world[0].position);
   }
 }

@@ -1,16 +1,15 @@
-// Pipeline costs: one live tick (samples in, aligned tick, features, 60-frame window),
-// offline throughput of a 60 s log as a multiple of real time, and the latency each
+// Pipeline costs: one live tick of a tracker without a model (samples in, aligned tick,
+// features), offline throughput of a 60 s log as a multiple of real time, and the latency each
 // late-device policy adds in a live replay of a simulated log (counters p50_ms/p99_ms,
 // in data time: when the tick could be emitted minus the tick instant).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 
+#include "drivers/simulated/simulated_source.hpp"
+#include "mocap/demo_motion.hpp"
 #include "pipeline/aligner.hpp"
-#include "pipeline/feature_window.hpp"
-#include "pipeline/offline.hpp"
-#include "sim/demo_motion.hpp"
-#include "sim/device_simulator.hpp"
+#include "tracker/offline_replay.hpp"
 
 namespace sparsebody {
 namespace {
@@ -23,46 +22,41 @@ const std::vector<DeviceSample>& samples() {
   return s;
 }
 
+// One tracker tick without a model (samples in, aligned tick, features, calibration), fed
+// by the simulated devices of the demo motion, looped.
 void BM_LiveTick(benchmark::State& state) {
-  const auto& in = samples();
-  Aligner aligner;
-  FeatureExtractor extractor;
-  ModelWindow window;
-  AlignedFrame frame;
-  FeatureFrame features;
-  std::size_t i = 0;
+  auto source = create_simulated_source(make_demo_motion(kSeconds, 30.0),
+                                        default_simulator_settings(),
+                                        Playback{Playback::Pace::as_fast_as_possible, 1.0, true});
+  auto tracker = BodyTracker::create(nullptr);
+  TrackerTick tick;
   std::int64_t ticks = 0;
-  TimeNs shift = 0;  // replays the log end to end, shifted so time keeps increasing
   for (auto _ : state) {
     bool ticked = false;
     while (!ticked) {
-      if (i == in.size()) {
-        i = 0;
-        shift += static_cast<TimeNs>(kSeconds * 1e9) + 1'000'000;
-      }
-      DeviceSample s = in[i++];
-      s.t_ns += shift;
-      aligner.push(s);
-      while (aligner.next_tick(s.t_ns, frame)) {
-        extractor.compute(frame, features);
-        window.push(features);
+      DeviceSample s;
+      source->read(kEndOfTime, std::span<DeviceSample>(&s, 1));
+      tracker.value().push(s);
+      while (tracker.value().poll(s.t_ns, tick)) {
         ticked = true;
         ++ticks;
       }
     }
-    benchmark::DoNotOptimize(window.newest());
+    benchmark::DoNotOptimize(tick.features);
   }
   state.SetItemsProcessed(ticks);
 }
 BENCHMARK(BM_LiveTick);
 
+// A 60 s log replayed offline through a tracker without a model, as a multiple of real time.
 void BM_OfflineFeatures(benchmark::State& state) {
   std::size_t frames = 0;
   for (auto _ : state) {
-    const auto a = align_offline(samples(), AlignerConfig{});
-    const auto f = compute_features(a.frames);
-    frames = f.size();
-    benchmark::DoNotOptimize(f.data());
+    auto source = create_recorded_source({}, samples(), Playback{});
+    auto tracker = BodyTracker::create(nullptr);
+    frames = replay_offline(tracker.value(), *source, [](const TrackerTick& t) {
+               benchmark::DoNotOptimize(t.features);
+             }).ticks;
   }
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(frames * state.iterations()), benchmark::Counter::kIsRate);

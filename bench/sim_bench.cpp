@@ -2,11 +2,11 @@
 // of a 60 s take, each reported as a multiple of real time (real_time_x counter).
 #include <benchmark/benchmark.h>
 
-#include "sim/bvh_reader.hpp"
-#include "sim/bvh_writer.hpp"
-#include "sim/demo_motion.hpp"
-#include "sim/device_simulator.hpp"
-#include "sim/retarget.hpp"
+#include "mocap/bvh_reader.hpp"
+#include "mocap/bvh_writer.hpp"
+#include "mocap/demo_motion.hpp"
+#include "drivers/simulated/device_simulator.hpp"
+#include "mocap/retarget.hpp"
 
 namespace sparsebody {
 namespace {

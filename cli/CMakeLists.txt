@@ -7,6 +7,8 @@ add_executable(sparsebody
 target_include_directories(sparsebody PRIVATE ${PROJECT_SOURCE_DIR})
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
-target_link_libraries(sparsebody PRIVATE sparsebody_sim sparsebody_pipeline sparsebody_dataset sparsebody_model sparsebody_eval nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11 sparsebody_warnings)
+target_link_libraries(sparsebody PRIVATE sparsebody_mocap sparsebody_drv_simulated
+  sparsebody_drv_device_log sparsebody_tracker sparsebody_dataset sparsebody_eval
+  nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11 sparsebody_warnings)
 target_compile_definitions(sparsebody PRIVATE SPARSEBODY_DEFAULT_MODEL_DIR="${PROJECT_SOURCE_DIR}/model/weights")
 target_compile_definitions(sparsebody PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,7 +11,9 @@
 #include "cli/command.hpp"
 #include "cli/model_path.hpp"
 #include "core/time.hpp"
-#include "sim/random.hpp"
+#include "drivers/simulated/simulated_source.hpp"
+#include "mocap/demo_motion.hpp"
+#include "tracker/body_tracker.hpp"
 
 namespace sparsebody::cli {
 namespace {
@@ -32,36 +34,57 @@ double elapsed_ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Ticks of a tracker fed by looping simulated devices (the demo motion), each timed from
+// the first sample pushed for it to the end of the poll that produced it: alignment,
+// features, network, 6D decoding, FK and anchoring, as the daemon runs them.
+class TickTimer {
+ public:
+  explicit TickTimer(BodyTracker& tracker)
+      : tracker_(tracker),
+        source_(create_simulated_source(make_demo_motion(20.0, 60.0), default_simulator_settings(),
+                                        Playback{Playback::Pace::as_fast_as_possible, 1.0, true})) {}
+
+  // One tick's milliseconds.
+  double next() {
+    double ms = 0.0;
+    for (;;) {
+      DeviceSample s;
+      source_->read(kEndOfTime, std::span<DeviceSample>(&s, 1));
+      const auto t0 = std::chrono::steady_clock::now();
+      tracker_.push(s);
+      const bool ticked = tracker_.poll(s.t_ns, tick_);
+      ms += elapsed_ms(t0);
+      if (ticked) return ms;
+    }
+  }
+
+ private:
+  BodyTracker& tracker_;
+  std::unique_ptr<DeviceSource> source_;
+  TrackerTick tick_;
+};
+
 // Median over several streams of the first tick's latency (not in the per-tick figures,
 // which skip each run's first 50 ticks as the PyTorch side does).
-double stream_start_latency(BodyEstimator& est, const FeatureFrame& first) {
+double stream_start_latency(BodyTracker& tracker, TickTimer& timer) {
   std::vector<double> ms;
-  BodyPose pose;
   for (int k = 0; k < 21; ++k) {
-    est.reset();
-    const auto t0 = std::chrono::steady_clock::now();
-    est.push(first, Vec3(0, 1.6, 0), true, pose);
-    ms.push_back(elapsed_ms(t0));
+    tracker.reset();
+    ms.push_back(timer.next());
   }
   std::sort(ms.begin(), ms.end());
   return ms[ms.size() / 2];
 }
 
-Latency measure(BodyEstimator& est, int frames) {
-  Random rng(1);
-  std::vector<FeatureFrame> x(static_cast<std::size_t>(frames));
-  for (auto& f : x)
-    for (auto& v : f) v = static_cast<float>(0.3 * rng.normal());
+Latency measure(BodyTracker& tracker, int frames) {
+  TickTimer timer(tracker);
   Latency l;
-  l.stream_start_ms = stream_start_latency(est, x[0]);
+  l.stream_start_ms = stream_start_latency(tracker, timer);
   std::vector<double> ms;
-  ms.reserve(x.size());
-  BodyPose pose;
-  est.reset();
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    est.push(x[i], Vec3(0, 1.6, 0), true, pose);
-    const double t = elapsed_ms(t0);
+  ms.reserve(static_cast<std::size_t>(frames));
+  tracker.reset();
+  for (int i = 0; i < frames; ++i) {
+    const double t = timer.next();
     if (i >= 50) ms.push_back(t);
   }
   std::sort(ms.begin(), ms.end());
@@ -92,15 +115,17 @@ nlohmann::json torch_latency(const std::string& path, int frames, int cadence) {
 int run_bench(const BenchOptions& o) {
   // Absolute: the PyTorch side runs from the training folder.
   const std::string path = std::filesystem::absolute(model_path(o.model)).string();
-  auto est = load_estimator(o.model, Skeleton::standard());
-  if (!est) return fail("bench", est.error());
-  const int cadence = est.value().embedding_cadence();
+  auto model = load_model(o.model);
+  if (!model) return fail("bench", model.error());
+  auto tracker = BodyTracker::create(model.value());
+  if (!tracker) return fail("bench", tracker.error());
+  const int cadence = tracker.value().body_stream()->embedding_cadence();
   nlohmann::json out = {{"model", o.model}, {"frames", o.frames}, {"threads", 1}};
   std::vector<std::pair<std::string, int>> runs = {{"default", cadence}};
   if (cadence > 1) runs.emplace_back("every_frame", 1);
   for (const auto& [label, k] : runs) {
-    if (k > 0) est.value().set_embedding_cadence(k);
-    const Latency l = measure(est.value(), o.frames);
+    if (k > 0) tracker.value().set_embedding_cadence(k);
+    const Latency l = measure(tracker.value(), o.frames);
     nlohmann::json r = {{"cadence", k > 0 ? nlohmann::json(k) : nlohmann::json(nullptr)},
                         {"cpp_p50_ms", l.p50_ms},
                         {"cpp_p99_ms", l.p99_ms},

@@ -2,9 +2,8 @@
 #include <memory>
 
 #include "cli/command.hpp"
-#include "pipeline/calibration.hpp"
-#include "pipeline/offline.hpp"
-#include "sim/device_log.hpp"
+#include "drivers/device_log/device_log_source.hpp"
+#include "tracker/offline_replay.hpp"
 
 namespace sparsebody::cli {
 namespace {
@@ -15,12 +14,13 @@ struct CalibrateOptions {
 };
 
 int run_calibrate(const CalibrateOptions& o) {
-  auto samples = read_device_log(o.log);
-  if (!samples) return fail("calibrate", samples.error());
-  const OfflineAlignment aligned = align_offline(samples.value(), AlignerConfig{});
-  CalibrationEstimator estimator;
-  for (const AlignedFrame& f : aligned.frames) estimator.add(f);
-  auto c = estimator.result();
+  auto source = create_device_log_source(o.log, Playback{});
+  if (!source) return fail("calibrate", source.error());
+  auto tracker = BodyTracker::create(nullptr);
+  if (!tracker) return fail("calibrate", tracker.error());
+  replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {});
+  const CalibrationEstimator& estimator = tracker.value().calibration_estimator();
+  auto c = tracker.value().calibrate();
   if (!c) return fail("calibrate", Error{o.log + ": " + c.error().message});
   const Status st = save_calibration(o.out, c.value());
   if (!st) return fail("calibrate", st.error());

@@ -5,8 +5,8 @@
 #include <string_view>
 
 #include "core/result.hpp"
-#include "sim/length_units.hpp"
-#include "sim/motion_loader.hpp"
+#include "mocap/length_units.hpp"
+#include "mocap/motion_loader.hpp"
 
 namespace sparsebody::cli {
 

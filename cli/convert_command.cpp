@@ -2,7 +2,7 @@
 #include <memory>
 
 #include "cli/command.hpp"
-#include "sim/bvh_writer.hpp"
+#include "mocap/bvh_writer.hpp"
 
 namespace sparsebody::cli {
 namespace {

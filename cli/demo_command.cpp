@@ -3,10 +3,10 @@
 #include <memory>
 
 #include "cli/command.hpp"
-#include "sim/bvh_writer.hpp"
-#include "sim/demo_motion.hpp"
-#include "sim/device_log.hpp"
-#include "sim/device_simulator.hpp"
+#include "mocap/bvh_writer.hpp"
+#include "mocap/demo_motion.hpp"
+#include "drivers/device_log/device_log.hpp"
+#include "drivers/simulated/device_simulator.hpp"
 
 namespace sparsebody::cli {
 namespace {

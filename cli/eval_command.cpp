@@ -13,13 +13,13 @@
 namespace sparsebody::cli {
 namespace {
 
-struct EvalOptions {
+struct EvalCommandOptions {
   std::string data;
   std::vector<std::string> models = {"sparsebody", "lstm", "avatarposer", "ik"};
   bool json = false;
   bool all = false;
   std::uint64_t seed = 1;
-  double rate = 30.0;
+  double rate = kModelRateHz;
   std::vector<int> cadences;  // empty: each file's me_cadence
 };
 
@@ -42,68 +42,77 @@ std::string row(const std::string& name, const Metrics& m) {
       m.jitter, m.mpjre_deg);
 }
 
-// The clips to score, per velocity source of the features: a dataset file has one; BVH
-// input is simulated once for each source the models ask for.
-class ClipSource {
+// The clips to score: a dataset file's (features of one velocity source, checked against
+// each model's), or BVH takes, whose simulated devices go through each model's tracker.
+class EvalInput {
  public:
-  explicit ClipSource(const EvalOptions& o) : o_(o) {
+  explicit EvalInput(const EvalCommandOptions& o) : o_(o) {
     dataset_ = o.data.size() > 12 && o.data.substr(o.data.size() - 12) == ".safetensors";
   }
   bool dataset() const { return dataset_; }
-  Result<const std::vector<EvalClip>*> get(VelocitySource velocity) {
-    if (auto it = cache_.find(velocity); it != cache_.end()) return &it->second;
+  Status load() {
     if (dataset_) {
-      if (!cache_.empty()) return wrong_features(velocity);
       auto clips = clips_from_dataset(o_.data, o_.all);
       if (!clips) return clips.error();
-      if (!clips.value().empty() && clips.value().front().velocity_source != velocity)
-        return wrong_features(velocity);
-      return &cache_.emplace(velocity, std::move(clips.value())).first->second;
+      clips_ = std::move(clips.value());
+      return Ok{};
     }
     auto files = find_bvh_files(o_.data);
     if (!files) return files.error();
     std::vector<std::string> skipped;
-    auto clips = clips_from_bvh(files.value(), o_.rate, o_.seed, skipped, velocity);
-    if (!clips) return clips.error();
+    auto takes = takes_from_bvh(files.value(), o_.seed, skipped);
+    if (!takes) return takes.error();
     for (const auto& s : skipped) std::cerr << "sparsebody eval: warning: skipped " << s << "\n";
-    return &cache_.emplace(velocity, std::move(clips.value())).first->second;
+    takes_ = std::move(takes.value());
+    return Ok{};
+  }
+  Result<EvalResult> evaluate(const std::shared_ptr<const BodyModel>& model,
+                              const EvalOptions& options) {
+    if (!dataset_) {
+      auto r = sparsebody::evaluate(model, options, takes_);
+      if (r && !warned_)
+        for (const auto& s : r.value().skipped)
+          std::cerr << "sparsebody eval: warning: skipped " << s << "\n";
+      warned_ = true;
+      return r;
+    }
+    const VelocitySource velocity = model->info().velocity_source;
+    if (!clips_.empty() && clips_.front().velocity_source != velocity)
+      return Error{o_.data + ": its features do not have the velocities from " +
+                   std::string(to_string(velocity)) +
+                   " positions that the model was trained on; export a dataset with "
+                   "'sparsebody dataset --velocity-from " +
+                   std::string(to_string(velocity)) + "'"};
+    return sparsebody::evaluate(model, options, clips_);
   }
 
  private:
-  Error wrong_features(VelocitySource velocity) const {
-    return Error{o_.data + ": its features do not have the velocities from " +
-                 std::string(to_string(velocity)) +
-                 " positions that the model was trained on; export a dataset with "
-                 "'sparsebody dataset --velocity-from " +
-                 std::string(to_string(velocity)) + "'"};
-  }
-  const EvalOptions& o_;
-  bool dataset_ = false;
-  std::map<VelocitySource, std::vector<EvalClip>> cache_;
+  const EvalCommandOptions& o_;
+  bool dataset_ = false, warned_ = false;
+  std::vector<EvalClip> clips_;
+  std::vector<EvalTake> takes_;
 };
 
-int run_eval(const EvalOptions& o) {
-  ClipSource source(o);
-  const bool dataset = source.dataset();
+int run_eval(const EvalCommandOptions& o) {
+  EvalInput input(o);
+  if (const Status st = input.load(); !st) return fail("eval", st.error());
   std::vector<EvalResult> results;
   for (const std::string& m : o.models) {
-    auto est = load_estimator(m, Skeleton::standard());
-    if (!est) return fail("eval", est.error());
-    if (!dataset && est.value().file() && std::abs(est.value().file()->rate_hz - o.rate) > 1e-6)
-      return fail("eval", Error{m + " runs at " + std::to_string(est.value().file()->rate_hz) +
+    auto model = load_model(m);
+    if (!model) return fail("eval", model.error());
+    const double rate = model.value()->info().rate_hz;
+    if (!input.dataset() && std::abs(rate - o.rate) > 1e-6)
+      return fail("eval", Error{m + " runs at " + std::to_string(rate) +
                                 " Hz; pass --rate to match"});
-    auto clips = source.get(est.value().file() ? est.value().file()->velocity_source
-                                               : VelocitySource::world);
-    if (!clips) return fail("eval", clips.error());
-    const std::vector<EvalClip>& clip_list = *clips.value();
-    if (o.cadences.empty() || est.value().embedding_cadence() == 0) {
-      results.push_back(evaluate(est.value(), m, clip_list, o.rate));
-      continue;
-    }
-    for (const int k : o.cadences) {  // what each embedding cadence costs in accuracy
-      est.value().set_embedding_cadence(k);
-      results.push_back(
-          evaluate(est.value(), fmt::format("{} (cadence {})", m, k), clip_list, o.rate));
+    std::vector<EvalOptions> runs;
+    if (o.cadences.empty() || model.value()->info().kind != ModelKind::sparsebody)
+      runs.push_back({m, 0});
+    else  // what each embedding cadence costs in accuracy
+      for (const int k : o.cadences) runs.push_back({fmt::format("{} (cadence {})", m, k), k});
+    for (const EvalOptions& run : runs) {
+      auto r = input.evaluate(model.value(), run);
+      if (!r) return fail("eval", r.error());
+      results.push_back(std::move(r.value()));
     }
   }
   if (o.json) {
@@ -132,7 +141,7 @@ int run_eval(const EvalOptions& o) {
 }  // namespace
 
 void register_eval(CLI::App& app, ExitStatus& status) {
-  auto o = std::make_shared<EvalOptions>();
+  auto o = std::make_shared<EvalCommandOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Score models on a BVH folder or an exported dataset");
   cmd->add_option(
          "--data", o->data,

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "cli/command.hpp"
-#include "pipeline/offline.hpp"
-#include "sim/device_log.hpp"
-#include "sim/text_file.hpp"
+#include "core/text_file.hpp"
+#include "drivers/device_log/device_log_source.hpp"
+#include "tracker/offline_replay.hpp"
 
 namespace sparsebody::cli {
 namespace {
@@ -15,41 +15,42 @@ namespace {
 struct FeaturesOptions {
   std::string log;
   std::string out;
-  double rate = 60.0;
+  double rate = kModelRateHz;
   std::string format = "csv";
 };
 
 int run_features(const FeaturesOptions& o) {
   if (o.format != "csv")
     return fail("features", Error{"--format '" + o.format + "' is not supported; use csv"});
-  auto samples = read_device_log(o.log);
-  if (!samples) return fail("features", samples.error());
-  AlignerConfig config;
-  config.rate_hz = o.rate;
-  const OfflineAlignment aligned = align_offline(samples.value(), config);
-  if (aligned.frames.empty())
-    return fail("features",
-                Error{o.log + ": no tick is covered by all three devices (head, "
-                              "left_hand, right_hand); check that the log has all three"});
-  const auto features = compute_features(aligned.frames);
+  auto source = create_device_log_source(o.log, Playback{});
+  if (!source) return fail("features", source.error());
+  TrackerOptions options;
+  options.rate_hz = o.rate;
+  auto tracker = BodyTracker::create(nullptr, options);
+  if (!tracker) return fail("features", tracker.error());
 
   fmt::memory_buffer buf;
   const auto& names = feature_column_names();
   for (std::size_t k = 0; k < kFeatureCount; ++k)
     fmt::format_to(std::back_inserter(buf), "{}{}", k ? "," : "", names[k]);
   buf.push_back('\n');
-  for (const FeatureFrame& f : features) {
-    for (std::size_t k = 0; k < kFeatureCount; ++k)  // shortest exact float text
-      fmt::format_to(std::back_inserter(buf), "{}{}", k ? "," : "", f[k]);
-    buf.push_back('\n');
-  }
+  const OfflineSummary run =
+      replay_offline(tracker.value(), *source.value(), [&](const TrackerTick& tick) {
+        for (std::size_t k = 0; k < kFeatureCount; ++k)  // shortest exact float text
+          fmt::format_to(std::back_inserter(buf), "{}{}", k ? "," : "", tick.features[k]);
+        buf.push_back('\n');
+      });
+  if (run.ticks == 0)
+    return fail("features",
+                Error{o.log + ": no tick is covered by all three devices (head, "
+                              "left_hand, right_hand); check that the log has all three"});
   if (o.out.empty()) {
     std::fwrite(buf.data(), 1, buf.size(), stdout);
   } else {
     const Status st = write_text_file(o.out, fmt::to_string(buf));
     if (!st) return fail("features", st.error());
   }
-  const InputStats& s = aligned.stats;
+  const InputStats& s = run.stats;
   std::uint64_t rejected = 0;
   for (const auto& d : s.device) rejected += d.rejected();
   if (rejected > 0 || s.clock_jumps > 0)

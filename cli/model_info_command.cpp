@@ -2,24 +2,21 @@
 #include <memory>
 
 #include "cli/command.hpp"
-#include "model/body_estimator.hpp"
+#include "model/body_stream.hpp"
 
 namespace sparsebody::cli {
 namespace {
 
 int run_model_info(const std::string& path) {
-  auto est = BodyEstimator::load(path, Skeleton::standard());
-  if (!est) return fail("model-info", est.error());
-  const ModelFile& f = *est.value().file();
+  auto model = BodyModel::load(path);
+  if (!model) return fail("model-info", model.error());
+  const ModelInfo& f = model.value()->info();
   // One tick through the network proves it runs, not just that it loads.
+  BodyStream stream(model.value(), Skeleton::standard());
   BodyPose pose;
   FeatureFrame x{};
-  est.value().push(x, Vec3(0, 1.6, 0), true, pose);
-  std::size_t params = 0;
-  for (const auto& [name, t] : f.weights.tensors())
-    if (name.rfind("test.", 0) != 0) params += static_cast<std::size_t>(t.element_count());
-  const char* kinds[] = {"sparsebody", "lstm", "avatarposer"};
-  std::cout << path << ": " << kinds[static_cast<int>(f.kind)] << " model, " << params
+  stream.push(x, Vec3(0, 1.6, 0), true, pose);
+  std::cout << path << ": " << to_string(f.kind) << " model, " << model.value()->parameters()
             << " parameters, " << f.rate_hz << " Hz, data " << f.data_hash
             << "; one tick ran, head at " << pose.world[index(Joint::head)].position.transpose()
             << "\n";

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "model/body_estimator.hpp"
+#include "model/body_model.hpp"
 
 namespace sparsebody::cli {
 
@@ -20,10 +20,9 @@ inline std::string model_path(const std::string& name_or_path) {
   return name_or_path;
 }
 
-inline Result<BodyEstimator> load_estimator(const std::string& name_or_path,
-                                            const Skeleton& skeleton) {
-  if (name_or_path == "ik") return BodyEstimator::ik_baseline(skeleton);
-  return BodyEstimator::load(model_path(name_or_path), skeleton);
+inline Result<std::shared_ptr<const BodyModel>> load_model(const std::string& name_or_path) {
+  if (name_or_path == "ik") return BodyModel::ik_baseline();
+  return BodyModel::load(model_path(name_or_path));
 }
 
 }  // namespace sparsebody::cli

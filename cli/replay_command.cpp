@@ -3,10 +3,10 @@
 
 #include "cli/command.hpp"
 #include "cli/model_path.hpp"
-#include "dataset/take_simulation.hpp"
-#include "pipeline/calibration.hpp"
-#include "sim/bvh_writer.hpp"
-#include "sim/device_log.hpp"
+#include "drivers/device_log/device_log_source.hpp"
+#include "drivers/simulated/simulated_source.hpp"
+#include "mocap/bvh_writer.hpp"
+#include "tracker/offline_replay.hpp"
 
 namespace sparsebody::cli {
 namespace {
@@ -21,23 +21,31 @@ struct ReplayOptions {
   BvhInputOptions input;
 };
 
+// The skeleton a log's body is drawn with: calibrated on the whole log first.
+Result<Calibration> calibrate_on_log(const std::string& log, double rate_hz) {
+  auto source = create_device_log_source(log, Playback{});
+  if (!source) return source.error();
+  TrackerOptions options;
+  options.rate_hz = rate_hz;
+  auto tracker = BodyTracker::create(nullptr, options);
+  if (!tracker) return tracker.error();
+  replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {});
+  auto c = tracker.value().calibrate();
+  if (!c) return Error{log + ": " + c.error().message};
+  return c;
+}
+
 int run_replay(const ReplayOptions& o) {
   if (o.bvh.empty() == o.log.empty()) return fail("replay", Error{"give exactly one of --bvh or --log"});
   const auto unit = parse_unit_option("--out-units", o.out_units);
   if (!unit) return fail("replay", unit.error());
-  auto est = load_estimator(o.model, Skeleton::standard());
-  if (!est) return fail("replay", est.error());
-  const double rate = est.value().file() ? est.value().file()->rate_hz : 30.0;
-  // The features the model was trained on (an ablation model may want normalised velocities).
-  const VelocitySource velocity =
-      est.value().file() ? est.value().file()->velocity_source : VelocitySource::world;
-  AlignerConfig align;
-  align.rate_hz = rate;
+  auto model = load_model(o.model);
+  if (!model) return fail("replay", model.error());
+  const double rate = model.value()->info().rate_hz;
 
-  std::vector<AlignedFrame> frames;
-  std::vector<FeatureFrame> features;
-  Skeleton skeleton;
-  std::string source;
+  std::unique_ptr<DeviceSource> source;
+  TrackerOptions options;
+  std::string skeleton_from;
   if (!o.bvh.empty()) {
     auto load = o.input.to_load_options();
     if (!load) return fail("replay", load.error());
@@ -45,46 +53,38 @@ int run_replay(const ReplayOptions& o) {
     if (!motion) return fail("replay", motion.error());
     SimulatorSettings sim = default_simulator_settings();
     sim.seed = o.seed;
-    SimulatedTake take = simulate_take(motion.value().motion, sim, align, velocity);
-    frames = std::move(take.frames);
-    features = std::move(take.features);
-    skeleton = motion.value().motion.skeleton;  // the subject's proportions
-    source = "the source skeleton";
+    source = create_simulated_source(motion.value().motion, sim, Playback{}, o.bvh);
+    options.skeleton = motion.value().motion.skeleton;  // the subject's proportions
+    skeleton_from = "the source skeleton";
   } else {
-    auto samples = read_device_log(o.log);
-    if (!samples) return fail("replay", samples.error());
-    OfflineAlignment a = align_offline(samples.value(), align);
-    frames = std::move(a.frames);
-    features = compute_features(frames, velocity);
-    CalibrationEstimator cal;
-    for (const auto& f : frames) cal.add(f);
-    auto c = cal.result();
-    if (!c) return fail("replay", Error{o.log + ": " + c.error().message});
-    skeleton = c.value().skeleton;
-    source = "calibration from the log";
+    auto log = create_device_log_source(o.log, Playback{});
+    if (!log) return fail("replay", log.error());
+    source = std::move(log.value());
+    auto c = calibrate_on_log(o.log, rate);
+    if (!c) return fail("replay", c.error());
+    options.skeleton = c.value().skeleton;
+    skeleton_from = "calibration from the log";
   }
-  if (frames.empty()) return fail("replay", Error{"no tick is covered by all three devices"});
+  auto tracker = BodyTracker::create(model.value(), options);
+  if (!tracker) return fail("replay", tracker.error());
 
-  est.value().set_skeleton(skeleton);
-  est.value().reset();
   Motion out;
-  out.skeleton = skeleton;
+  out.skeleton = options.skeleton;
   out.frame_rate = rate;
-  BodyPose pose;
   std::size_t invalid = 0;
-  for (std::size_t t = 0; t < frames.size(); ++t) {
-    est.value().push(features[t], frames[t].poses[index(DeviceRole::head)].position, frames[t].valid(), pose);
-    invalid += !pose.valid;
+  replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
+    invalid += !tick.body.valid;
     MotionFrame f;
-    f.root_position = pose.world[0].position;
-    f.local_rotations = pose.local_rotations;
+    f.root_position = tick.body.world[0].position;
+    f.local_rotations = tick.body.local_rotations;
     out.frames.push_back(f);
-  }
+  });
+  if (out.frames.empty()) return fail("replay", Error{"no tick is covered by all three devices"});
   const Status st = write_bvh_file(o.out_bvh, out, unit.value());
   if (!st) return fail("replay", st.error());
   std::cout << "sparsebody replay: " << (o.bvh.empty() ? o.log : o.bvh) << " -> " << o.out_bvh << ": "
             << out.frames.size() << " frames at " << rate << " fps by " << o.model << ", skeleton from "
-            << source << (invalid ? ", " + std::to_string(invalid) + " ticks with a lost device" : "") << "\n";
+            << skeleton_from << (invalid ? ", " + std::to_string(invalid) + " ticks with a lost device" : "") << "\n";
   return 0;
 }
 

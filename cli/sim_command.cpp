@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "cli/command.hpp"
-#include "sim/device_log.hpp"
-#include "sim/device_simulator.hpp"
+#include "drivers/device_log/device_log.hpp"
+#include "drivers/simulated/device_simulator.hpp"
 
 namespace sparsebody::cli {
 namespace {

@@ -1,7 +1,7 @@
 #include <iostream>
 
 #include "cli/command.hpp"
-#include "sim/naming_schemes.hpp"
+#include "mocap/naming_schemes.hpp"
 
 namespace sparsebody::cli {
 

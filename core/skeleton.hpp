@@ -7,11 +7,10 @@
 #include <optional>
 #include <string_view>
 
+#include "core/conventions.hpp"
 #include "core/pose.hpp"
 
 namespace sparsebody {
-
-inline constexpr std::size_t kJointCount = 22;
 
 enum class Joint : std::size_t {
   pelvis,

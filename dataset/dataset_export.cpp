@@ -9,13 +9,11 @@
 #include "core/forward_kinematics.hpp"
 #include "core/rotation.hpp"
 #include "core/safetensors.hpp"
-#include "dataset/take_simulation.hpp"
-#include "pipeline/features.hpp"
-#include "pipeline/offline.hpp"
-#include "sim/device_simulator.hpp"
-#include "sim/motion_loader.hpp"
-#include "sim/random.hpp"
-#include "sim/resample.hpp"
+#include "core/random.hpp"
+#include "drivers/simulated/simulated_source.hpp"
+#include "mocap/motion_loader.hpp"
+#include "mocap/resample.hpp"
+#include "tracker/offline_replay.hpp"
 
 namespace sparsebody {
 namespace {
@@ -78,8 +76,9 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
   std::vector<std::int32_t> frame_clip, valid, clip_start, clip_length, clip_split, clip_take;
   nlohmann::json clips = nlohmann::json::array();
   std::uint64_t source_hash = 1469598103934665603ULL;
-  AlignerConfig align;
-  align.rate_hz = options.rate_hz;
+  TrackerOptions tracker_options;
+  tracker_options.rate_hz = options.rate_hz;
+  tracker_options.velocity = options.velocity;
   Random yaw_rng(options.seed);
 
   for (std::size_t take = 0; take < bvh_files.size(); ++take) {
@@ -100,11 +99,32 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
       const Motion m = turned(motion, yaw);
       SimulatorSettings sim = default_simulator_settings();
       sim.seed = options.seed * 1000003ULL + take * 131ULL + static_cast<std::uint64_t>(a);
-      const SimulatedTake st = simulate_take(m, sim, align, options.velocity);
-      if (st.frames.empty()) continue;
+      auto source = create_simulated_source(m, sim, Playback{}, stem);
+      auto tracker = BodyTracker::create(nullptr, tracker_options);
+      if (!tracker) return tracker.error();
       const auto clip = static_cast<std::int32_t>(clip_start.size());
-      clip_start.push_back(static_cast<std::int32_t>(frame_clip.size()));
-      clip_length.push_back(static_cast<std::int32_t>(st.frames.size()));
+      const std::size_t clip_first = frame_clip.size();
+      replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
+        const AlignedFrame& f = tick.devices;
+        // Simulated timestamps are motion time (plus jitter and any clock offset).
+        const MotionFrame truth = sample_motion(m, ns_to_seconds(f.t_ns));
+        const JointPoses truth_world = forward_kinematics(m.skeleton, truth);
+        features.insert(features.end(), tick.features.begin(), tick.features.end());
+        for (std::size_t j = 0; j < kJointCount; ++j) {
+          const Rot6d r = rot6d_from_quat(truth.local_rotations[j]);
+          for (double v : r) rot6d.push_back(static_cast<float>(v));
+          for (int k = 0; k < 3; ++k)
+            joints.push_back(static_cast<float>(truth_world[j].position[k]));
+        }
+        for (int k = 0; k < 3; ++k)
+          head.push_back(static_cast<float>(f.poses[index(DeviceRole::head)].position[k]));
+        frame_clip.push_back(clip);
+        valid.push_back(f.valid() ? 1 : 0);
+      });
+      const std::size_t clip_frames = frame_clip.size() - clip_first;
+      if (clip_frames == 0) continue;
+      clip_start.push_back(static_cast<std::int32_t>(clip_first));
+      clip_length.push_back(static_cast<std::int32_t>(clip_frames));
       clip_split.push_back(validation ? 1 : 0);
       clip_take.push_back(static_cast<std::int32_t>(take));
       for (const Vec3& o : m.skeleton.offsets)
@@ -113,22 +133,8 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
                        {"augmentation", a},
                        {"yaw", yaw},
                        {"split", validation ? "validation" : "train"},
-                       {"frames", st.frames.size()}});
-      for (std::size_t i = 0; i < st.frames.size(); ++i) {
-        const AlignedFrame& f = st.frames[i];
-        features.insert(features.end(), st.features[i].begin(), st.features[i].end());
-        for (std::size_t j = 0; j < kJointCount; ++j) {
-          const Rot6d r = rot6d_from_quat(st.truth[i].local_rotations[j]);
-          for (double v : r) rot6d.push_back(static_cast<float>(v));
-          for (int k = 0; k < 3; ++k)
-            joints.push_back(static_cast<float>(st.truth_world[i][j].position[k]));
-        }
-        for (int k = 0; k < 3; ++k)
-          head.push_back(static_cast<float>(f.poses[index(DeviceRole::head)].position[k]));
-        frame_clip.push_back(clip);
-        valid.push_back(f.valid() ? 1 : 0);
-      }
-      take_frames += st.frames.size();
+                       {"frames", clip_frames}});
+      take_frames += clip_frames;
     }
     if (take_frames == 0) {
       summary.skipped.push_back(file + ": too short to give a single tick");

@@ -14,7 +14,7 @@
 namespace sparsebody {
 
 struct DatasetOptions {
-  double rate_hz = 30.0;   // model tick rate
+  double rate_hz = kModelRateHz;
   int augmentations = 2;   // simulated-device runs per take (each its own noise seed)
   bool random_yaw = true;  // turn each run by a random yaw about +Y
   double validation_fraction = 0.1;

@@ -6,8 +6,7 @@
 
 #include "core/rotation.hpp"
 #include "core/safetensors.hpp"
-#include "dataset/take_simulation.hpp"
-#include "sim/motion_loader.hpp"
+#include "mocap/motion_loader.hpp"
 
 namespace sparsebody {
 
@@ -92,37 +91,23 @@ Result<std::vector<EvalClip>> clips_from_dataset(const std::string& path, bool a
   return out;
 }
 
-Result<std::vector<EvalClip>> clips_from_bvh(const std::vector<std::string>& files, double rate_hz,
-                                             std::uint64_t seed, std::vector<std::string>& skipped,
-                                             VelocitySource velocity) {
-  std::vector<EvalClip> out;
-  AlignerConfig align;
-  align.rate_hz = rate_hz;
+Result<std::vector<EvalTake>> takes_from_bvh(const std::vector<std::string>& files,
+                                             std::uint64_t seed,
+                                             std::vector<std::string>& skipped) {
+  std::vector<EvalTake> out;
   for (std::size_t i = 0; i < files.size(); ++i) {
     auto loaded = load_canonical_motion(files[i]);
     if (!loaded) {
       skipped.push_back(loaded.error().message);
       continue;
     }
-    SimulatorSettings sim = default_simulator_settings();
-    sim.seed = seed * 7919ULL + i;
-    const SimulatedTake st = simulate_take(loaded.value().motion, sim, align, velocity);
-    if (st.frames.empty()) {
-      skipped.push_back(files[i] + ": too short to give a single tick");
-      continue;
-    }
-    EvalClip clip;
-    clip.velocity_source = velocity;
-    clip.name = std::filesystem::path(files[i]).stem().string();
-    clip.motion = motion_label(clip.name);
-    clip.skeleton = loaded.value().motion.skeleton;
-    clip.features = st.features;
-    for (std::size_t t = 0; t < st.frames.size(); ++t) {
-      clip.head_device.push_back(st.frames[t].poses[index(DeviceRole::head)].position);
-      clip.truth_rotations.push_back(st.truth[t].local_rotations);
-      clip.truth_world.push_back(st.truth_world[t]);
-    }
-    out.push_back(std::move(clip));
+    EvalTake take;
+    take.name = std::filesystem::path(files[i]).stem().string();
+    take.motion = motion_label(take.name);
+    take.truth = std::move(loaded.value().motion);
+    take.devices = default_simulator_settings();
+    take.devices.seed = seed * 7919ULL + i;
+    out.push_back(std::move(take));
   }
   if (out.empty()) return Error{"no usable take among " + std::to_string(files.size()) + " files"};
   return out;

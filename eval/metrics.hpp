@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "model/body_estimator.hpp"
+#include "model/body_stream.hpp"
 
 namespace sparsebody {
 

@@ -24,10 +24,14 @@ Vec3 device_position(const FeatureFrame& f, DeviceRole d) {
 
 class IkBaseline final : public PoseNetwork {
  public:
-  explicit IkBaseline(const Skeleton& s) : skeleton_(s) {}
-  void reset() override {}
+  struct State final : NetworkState {
+    void reset() noexcept override {}
+  };
+  std::unique_ptr<NetworkState> make_state() const override { return std::make_unique<State>(); }
+  std::size_t parameters() const override { return 0; }
 
-  void step(const ModelWindow& window, PoseVector& out) override {
+  void step(NetworkState& /*state*/, const ModelWindow& window, const Skeleton& skeleton,
+            PoseVector& out) const noexcept override {
     const FeatureFrame& f = window.newest();
     const Quat head(device_rotation(f, DeviceRole::head));
     Vec3 forward = head * Vec3::UnitZ();
@@ -36,7 +40,7 @@ class IkBaseline final : public PoseNetwork {
     MotionFrame m;
     m.local_rotations[0] = axis_angle(Vec3::UnitY(), yaw);
     m.local_rotations[index(Joint::head)] = (m.local_rotations[0].conjugate() * head).normalized();
-    JointPoses p = forward_kinematics(skeleton_, m);
+    JointPoses p = forward_kinematics(skeleton, m);
     // Anchor on the headset so the arm targets are in the same frame as the FK.
     const Vec3 shift = device_position(f, DeviceRole::head) -
                        (p[index(Joint::head)] * default_device_offset(DeviceRole::head)).position;
@@ -49,8 +53,8 @@ class IkBaseline final : public PoseNetwork {
       const Vec3 target =
           device_position(f, side) - hand * default_device_offset(side).position - shift;
       const Vec3 s = p[shoulder].position;
-      const double a = skeleton_.offsets[elbow].norm();
-      const double b = skeleton_.offsets[wrist].norm();
+      const double a = skeleton.offsets[elbow].norm();
+      const double b = skeleton.offsets[wrist].norm();
       Vec3 to = target - s;
       const double d = std::clamp(to.norm(), 1e-4, a + b - 1e-4);
       const Vec3 u = to.norm() > 1e-9 ? Vec3(to.normalized()) : Vec3(-Vec3::UnitY());
@@ -62,12 +66,12 @@ class IkBaseline final : public PoseNetwork {
       const Vec3 e = s + a * (std::cos(alpha) * u + std::sin(alpha) * v);
       const Vec3 w = s + d * u;
       const Quat parent = p[kJointParents[shoulder]].orientation;
-      const Quat upper = (rotation_between((parent * skeleton_.offsets[elbow]).normalized(),
+      const Quat upper = (rotation_between((parent * skeleton.offsets[elbow]).normalized(),
                                            (e - s).normalized()) *
                           parent)
                              .normalized();
       const Quat lower =
-          (rotation_between((upper * skeleton_.offsets[wrist]).normalized(), (w - e).normalized()) *
+          (rotation_between((upper * skeleton.offsets[wrist]).normalized(), (w - e).normalized()) *
            upper)
               .normalized();
       m.local_rotations[shoulder] = (parent.conjugate() * upper).normalized();
@@ -79,15 +83,12 @@ class IkBaseline final : public PoseNetwork {
       for (std::size_t k = 0; k < 6; ++k) out[6 * j + k] = static_cast<float>(r[k]);
     }
   }
-
- private:
-  Skeleton skeleton_;
 };
 
 }  // namespace
 
-std::unique_ptr<PoseNetwork> make_ik_baseline(const Skeleton& skeleton) {
-  return std::make_unique<IkBaseline>(skeleton);
+std::unique_ptr<PoseNetwork> make_ik_baseline() {
+  return std::make_unique<IkBaseline>();
 }
 
 }  // namespace sparsebody

@@ -10,6 +10,7 @@
 
 namespace sparsebody {
 
-std::unique_ptr<PoseNetwork> make_ik_baseline(const Skeleton& skeleton);
+// The stream's skeleton (its arm lengths) reaches the controllers.
+std::unique_ptr<PoseNetwork> make_ik_baseline();
 
 }  // namespace sparsebody

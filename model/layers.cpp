@@ -1,5 +1,6 @@
 #include "model/layers.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unsupported/Eigen/SpecialFunctions>
 
@@ -22,27 +23,59 @@ void gelu_in_place(Array&& a) {
   a = 0.5f * a * (1.0f + (a * 0.70710678118654752f).erf());
 }
 
+// Eigen's matrix product packs its operands into blocks of at most depth x rows and
+// depth x columns values. For sizes known only at run time it puts those blocks on the
+// stack up to EIGEN_STACK_ALLOCATION_LIMIT (128 KiB) and calls malloc above it: a
+// [40, 256] x [256, 512] product of AvatarPoser packs 512 KiB. Tiling depth and output
+// columns bounds every block by the tile, whatever block sizes Eigen's cache heuristics
+// pick (they never exceed the operands): 128 x 128 floats is 64 KiB, and the left block is
+// at most 128 x rows floats (rows <= 61 tokens here: 31 KiB).
+constexpr Eigen::Index kDepthTile = 128;
+constexpr Eigen::Index kColumnTile = 128;
+
 }  // namespace
+
+void multiply_transposed(const Eigen::Ref<const MatrixRM>& x, const MatrixRM& w,
+                         Eigen::Ref<MatrixRM> y) noexcept {
+  const Eigen::Index depth = w.cols();
+  const Eigen::Index outs = w.rows();
+  for (Eigen::Index c = 0; c < outs; c += kColumnTile) {
+    const Eigen::Index nc = std::min(kColumnTile, outs - c);
+    for (Eigen::Index k = 0; k < depth; k += kDepthTile) {
+      const Eigen::Index kc = std::min(kDepthTile, depth - k);
+      const auto lhs = x.middleCols(k, kc);
+      const auto rhs = w.block(c, k, nc, kc).transpose();
+      if (k == 0)
+        y.middleCols(c, nc).noalias() = lhs * rhs;
+      else
+        y.middleCols(c, nc).noalias() += lhs * rhs;
+    }
+  }
+}
 
 Status Linear::load_named(const ModelFile& f, const std::string& weight, const std::string& bias,
                           int in, int out) {
-  w_.resize(out, in);
-  b_.resize(out);
-  if (auto s = copy_into(f, weight, {out, in}, w_.data()); !s) return s;
-  return copy_into(f, bias, {out}, b_.data());
+  return load_slice(f, weight, bias, in, out, 0, out);
 }
 
-void Linear::forward_rows(const MatrixRM& x, MatrixRM& y, Eigen::Index rows) const {
-  if (rows < 0) {
-    y.noalias() = x * w_.transpose();
-    y.rowwise() += b_;
-    return;
-  }
-  y.topRows(rows).noalias() = x.topRows(rows) * w_.transpose();
-  y.topRows(rows).rowwise() += b_;
+Status Linear::load_slice(const ModelFile& f, const std::string& weight, const std::string& bias,
+                          int in, int rows, int first, int count) {
+  MatrixRM w(rows, in);
+  Eigen::RowVectorXf b(rows);
+  if (auto s = copy_into(f, weight, {rows, in}, w.data()); !s) return s;
+  if (auto s = copy_into(f, bias, {rows}, b.data()); !s) return s;
+  w_ = w.middleRows(first, count);
+  b_ = b.segment(first, count);
+  return Ok{};
 }
 
-void Linear::forward(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const {
+void Linear::forward_rows(const Eigen::Ref<const MatrixRM>& x,
+                          Eigen::Ref<MatrixRM> y) const noexcept {
+  multiply_transposed(x, w_, y);
+  y.rowwise() += b_;
+}
+
+void Linear::forward(const Eigen::Ref<const Vector>& x, Eigen::Ref<Vector> y) const noexcept {
   y.noalias() = w_ * x;
   y += b_.transpose();
 }
@@ -54,10 +87,9 @@ Status LayerNorm::load(const ModelFile& f, const std::string& prefix, int d) {
   return copy_into(f, prefix + ".bias", {d}, beta_.data());
 }
 
-void LayerNorm::forward_rows(MatrixRM& x, Eigen::Index rows) const {
+void LayerNorm::forward_rows(Eigen::Ref<MatrixRM> x) const noexcept {
   const auto d = static_cast<float>(x.cols());
-  const Eigen::Index n = rows < 0 ? x.rows() : rows;
-  for (Eigen::Index r = 0; r < n; ++r) {
+  for (Eigen::Index r = 0; r < x.rows(); ++r) {
     auto row = x.row(r);
     const float mean = row.sum() / d;
     row.array() -= mean;
@@ -67,16 +99,7 @@ void LayerNorm::forward_rows(MatrixRM& x, Eigen::Index rows) const {
   }
 }
 
-void activate(MatrixRM& x, Activation a, Eigen::Index rows) {
-  auto top = x.topRows(rows < 0 ? x.rows() : rows);
-  if (a == Activation::relu) {
-    top = top.cwiseMax(0.0f);
-  } else {
-    gelu_in_place(top.array());
-  }
-}
-
-void activate(Eigen::Ref<Vector> x, Activation a) {
+void activate_rows(Eigen::Ref<MatrixRM> x, Activation a) noexcept {
   if (a == Activation::relu) {
     x = x.cwiseMax(0.0f);
   } else {
@@ -84,127 +107,167 @@ void activate(Eigen::Ref<Vector> x, Activation a) {
   }
 }
 
-Status SelfAttention::load(const ModelFile& f, const std::string& prefix, int d, int heads,
-                           int tokens) {
-  heads_ = heads;
-  if (auto s =
-          in_proj_.load_named(f, prefix + ".in_proj_weight", prefix + ".in_proj_bias", d, 3 * d);
-      !s)
-    return s;
-  if (auto s = out_proj_.load(f, prefix + ".out_proj", d, d); !s) return s;
-  qkv_.resize(tokens, 3 * d);
-  scores_.resize(tokens, tokens);
-  context_.resize(tokens, d);
-  return Ok{};
+void activate(Eigen::Ref<Vector> x, Activation a) noexcept {
+  if (a == Activation::relu) {
+    x = x.cwiseMax(0.0f);
+  } else {
+    gelu_in_place(x.array());
+  }
 }
 
-void SelfAttention::forward(const MatrixRM& x, MatrixRM& out, Eigen::Index query_rows) {
+Status SelfAttention::load(const ModelFile& f, const std::string& prefix, int d, int heads) {
+  heads_ = heads;
+  const std::string w = prefix + ".in_proj_weight";
+  const std::string b = prefix + ".in_proj_bias";
+  if (auto s = q_proj_.load_slice(f, w, b, d, 3 * d, 0, d); !s) return s;
+  if (auto s = kv_proj_.load_slice(f, w, b, d, 3 * d, d, 2 * d); !s) return s;
+  // softmax(q k^T / sqrt(d_head)) = softmax((q / sqrt(d_head)) k^T): one scale at load
+  // instead of a scaled product (which Eigen evaluates into a temporary) per head per tick.
+  q_proj_.scale(1.0f / std::sqrt(static_cast<float>(d / heads)));
+  return out_proj_.load(f, prefix + ".out_proj", d, d);
+}
+
+SelfAttention::Scratch SelfAttention::make_scratch(int tokens) const {
+  const int d = out_proj_.out();
+  Scratch s;
+  s.q.resize(tokens, d);
+  s.kv.resize(tokens, 2 * d);
+  s.scores.resize(tokens, tokens);
+  s.context.resize(tokens, d);
+  return s;
+}
+
+void SelfAttention::forward(const MatrixRM& x, MatrixRM& out, Rows queries,
+                            Scratch& s) const noexcept {
   const Eigen::Index t = x.rows();
   const Eigen::Index d = x.cols();
   const Eigen::Index dh = d / heads_;
-  const Eigen::Index nq = query_rows < 0 ? t : query_rows;
-  in_proj_.forward_rows(x, qkv_);
-  const float scale = 1.0f / std::sqrt(static_cast<float>(dh));
+  const Eigen::Index r0 = queries.first;
+  const Eigen::Index nq = queries.size(t);
+  kv_proj_.forward_rows(x, s.kv);
+  q_proj_.forward_rows(x.middleRows(r0, nq), s.q.topRows(nq));
   for (Eigen::Index h = 0; h < heads_; ++h) {
-    const auto q = qkv_.block(0, h * dh, nq, dh);
-    const auto k = qkv_.block(0, d + h * dh, t, dh);
-    const auto v = qkv_.block(0, 2 * d + h * dh, t, dh);
-    auto scores = scores_.topRows(nq);
-    scores.noalias() = (q * k.transpose()) * scale;
+    const auto q = s.q.block(0, h * dh, nq, dh);
+    const auto k = s.kv.block(0, h * dh, t, dh);
+    const auto v = s.kv.block(0, d + h * dh, t, dh);
+    auto scores = s.scores.topRows(nq);
+    scores.noalias() = q * k.transpose();
     for (Eigen::Index r = 0; r < nq; ++r) {
       auto row = scores.row(r);
       const float m = row.maxCoeff();
       row = (row.array() - m).exp();
       row /= row.sum();
     }
-    context_.block(0, h * dh, nq, dh).noalias() = scores * v;
+    s.context.block(0, h * dh, nq, dh).noalias() = scores * v;
   }
-  out_proj_.forward_rows(context_, out, query_rows);
+  out_proj_.forward_rows(s.context.topRows(nq), out.middleRows(r0, nq));
 }
 
 Status EncoderLayer::load(const ModelFile& f, const std::string& prefix, int d, int heads, int ff,
-                          int tokens, Activation act) {
+                          Activation act) {
   act_ = act;
-  if (auto s = attention_.load(f, prefix + ".self_attn", d, heads, tokens); !s) return s;
+  d_ = d;
+  ff_ = ff;
+  if (auto s = attention_.load(f, prefix + ".self_attn", d, heads); !s) return s;
   if (auto s = linear1_.load(f, prefix + ".linear1", d, ff); !s) return s;
   if (auto s = linear2_.load(f, prefix + ".linear2", ff, d); !s) return s;
   if (auto s = norm1_.load(f, prefix + ".norm1", d); !s) return s;
-  if (auto s = norm2_.load(f, prefix + ".norm2", d); !s) return s;
-  attended_.resize(tokens, d);
-  hidden_.resize(tokens, ff);
-  ffout_.resize(tokens, d);
-  return Ok{};
+  return norm2_.load(f, prefix + ".norm2", d);
 }
 
-void EncoderLayer::forward_attention(MatrixRM& x, Eigen::Index rows) {
-  attention_.forward(x, attended_, rows);
-  const Eigen::Index n = rows < 0 ? x.rows() : rows;
-  x.topRows(n) += attended_.topRows(n);
-  norm1_.forward_rows(x, rows);
+EncoderLayer::Scratch EncoderLayer::make_scratch(int tokens) const {
+  Scratch s;
+  s.attention = attention_.make_scratch(tokens);
+  s.attended.resize(tokens, d_);
+  s.hidden.resize(tokens, ff_);
+  s.ffout.resize(tokens, d_);
+  return s;
 }
 
-void EncoderLayer::forward_feed_forward(MatrixRM& x, Eigen::Index rows) {
-  const Eigen::Index n = rows < 0 ? x.rows() : rows;
-  linear1_.forward_rows(x, hidden_, rows);
-  activate(hidden_, act_, rows);
-  linear2_.forward_rows(hidden_, ffout_, rows);
-  x.topRows(n) += ffout_.topRows(n);
-  norm2_.forward_rows(x, rows);
+void EncoderLayer::forward_attention(MatrixRM& x, Rows rows, Scratch& s) const noexcept {
+  attention_.forward(x, s.attended, rows, s.attention);
+  const Eigen::Index n = rows.size(x.rows());
+  auto block = x.middleRows(rows.first, n);
+  block += s.attended.middleRows(rows.first, n);
+  norm1_.forward_rows(block);
+}
+
+void EncoderLayer::forward_feed_forward(MatrixRM& x, Rows rows, Scratch& s) const noexcept {
+  const Eigen::Index n = rows.size(x.rows());
+  auto block = x.middleRows(rows.first, n);
+  auto hidden = s.hidden.topRows(n);
+  auto ffout = s.ffout.topRows(n);
+  linear1_.forward_rows(block, hidden);
+  activate_rows(hidden, act_);
+  linear2_.forward_rows(hidden, ffout);
+  block += ffout;
+  norm2_.forward_rows(block);
 }
 
 Status Lstm::load(const ModelFile& f, const std::string& prefix, int in, int hidden, int layers,
                   int warm_up) {
   warm_up_ = warm_up;
-  cold_ = true;
+  in_ = in;
+  hidden_ = hidden;
   layers_.resize(static_cast<std::size_t>(layers));
   for (int k = 0; k < layers; ++k) {
     Layer& l = layers_[static_cast<std::size_t>(k)];
     const int width = k == 0 ? in : hidden;
     const std::string n = std::to_string(k);
-    l.w_ih.resize(4 * hidden, width);
-    l.w_hh.resize(4 * hidden, hidden);
+    MatrixRM w_ih(4 * hidden, width), w_hh(4 * hidden, hidden);
     Vector b_ih(4 * hidden), b_hh(4 * hidden);
-    if (auto s = copy_into(f, prefix + ".weight_ih_l" + n, {4 * hidden, width}, l.w_ih.data()); !s)
+    if (auto s = copy_into(f, prefix + ".weight_ih_l" + n, {4 * hidden, width}, w_ih.data()); !s)
       return s;
-    if (auto s = copy_into(f, prefix + ".weight_hh_l" + n, {4 * hidden, hidden}, l.w_hh.data()); !s)
+    if (auto s = copy_into(f, prefix + ".weight_hh_l" + n, {4 * hidden, hidden}, w_hh.data()); !s)
       return s;
     if (auto s = copy_into(f, prefix + ".bias_ih_l" + n, {4 * hidden}, b_ih.data()); !s) return s;
     if (auto s = copy_into(f, prefix + ".bias_hh_l" + n, {4 * hidden}, b_hh.data()); !s) return s;
+    l.w.resize(4 * hidden, width + hidden);
+    l.w << w_ih, w_hh;
     l.bias = b_ih + b_hh;
-    l.h = Vector::Zero(hidden);
-    l.c = Vector::Zero(hidden);
-    l.gates.resize(4 * hidden);
   }
   return Ok{};
 }
 
-void Lstm::reset() {
-  for (Layer& l : layers_) {
-    l.h.setZero();
+Lstm::State Lstm::make_state() const {
+  State s;
+  s.layers.resize(layers_.size());
+  for (std::size_t k = 0; k < layers_.size(); ++k) {
+    s.layers[k].xh = Vector::Zero(layers_[k].w.cols());
+    s.layers[k].c = Vector::Zero(hidden_);
+    s.layers[k].gates.resize(4 * hidden_);
+  }
+  return s;
+}
+
+void Lstm::reset(State& s) noexcept {
+  for (State::Layer& l : s.layers) {
+    l.xh.setZero();
     l.c.setZero();
   }
-  cold_ = true;
+  s.cold = true;
 }
 
-const Vector& Lstm::step(const Eigen::Ref<const Vector>& x) {
-  if (cold_) {
-    cold_ = false;
-    for (int t = 0; t < warm_up_; ++t) advance(x);
+Eigen::Ref<const Vector> Lstm::step(const Eigen::Ref<const Vector>& x, State& s) const noexcept {
+  if (s.cold) {
+    s.cold = false;
+    for (int t = 0; t < warm_up_; ++t) advance(x, s);
   }
-  return advance(x);
+  advance(x, s);
+  return s.layers.back().xh.tail(hidden_);
 }
 
-const Vector& Lstm::advance(const Eigen::Ref<const Vector>& x) {
+void Lstm::advance(const Eigen::Ref<const Vector>& x, State& s) const noexcept {
+  const Eigen::Index n = hidden_;
   for (std::size_t k = 0; k < layers_.size(); ++k) {
-    Layer& l = layers_[k];
-    const Eigen::Index n = l.h.size();
-    if (k == 0) {
-      l.gates.noalias() = l.w_ih * x;
-    } else {
-      l.gates.noalias() = l.w_ih * layers_[k - 1].h;
-    }
-    l.gates.noalias() += l.w_hh * l.h;
-    l.gates += l.bias;
+    State::Layer& l = s.layers[k];
+    const Eigen::Index width = l.xh.size() - n;
+    if (k == 0)
+      l.xh.head(width) = x;
+    else
+      l.xh.head(width) = s.layers[k - 1].xh.tail(n);
+    l.gates.noalias() = layers_[k].w * l.xh;
+    l.gates += layers_[k].bias;
     // PyTorch's gate order: input, forget, cell, output. Eigen's vectorised logistic and
     // tanh (rational approximations, well inside the parity tolerance).
     auto g = l.gates.array();
@@ -212,9 +275,8 @@ const Vector& Lstm::advance(const Eigen::Ref<const Vector>& x) {
     g.segment(2 * n, n) = g.segment(2 * n, n).tanh();
     g.tail(n) = g.tail(n).logistic();
     l.c.array() = g.segment(n, n) * l.c.array() + g.head(n) * g.segment(2 * n, n);
-    l.h.array() = g.tail(n) * l.c.array().tanh();
+    l.xh.tail(n).array() = g.tail(n) * l.c.array().tanh();
   }
-  return layers_.back().h;
 }
 
 }  // namespace sparsebody::nn

@@ -6,6 +6,20 @@
 
 namespace sparsebody {
 
+std::string_view to_string(ModelKind k) {
+  switch (k) {
+    case ModelKind::sparsebody:
+      return "sparsebody";
+    case ModelKind::lstm:
+      return "lstm";
+    case ModelKind::avatarposer:
+      return "avatarposer";
+    case ModelKind::ik:
+      return "ik";
+  }
+  return "unknown";
+}
+
 Result<ModelFile> load_model_file(const std::string& path) {
   auto file = SafetensorsFile::read(path);
   if (!file) return file.error();
@@ -32,6 +46,7 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
     return bad("feature_version", "must be " + std::to_string(kFeatureVersion) +
                                       " (this build's features); retrain or use a matching build");
   ModelFile m;
+  m.source = src;
   const std::string* kind = get("model");
   if (!kind) return bad("model", "is missing");
   if (*kind == "sparsebody")
@@ -95,8 +110,12 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
   if (a.d_model % a.heads != 0) return bad("architecture", "d_model must be a multiple of heads");
   if (a.ap_d_model % a.ap_heads != 0)
     return bad("architecture", "ap_d_model must be a multiple of ap_heads");
-  if (a.ap_window > 60) return bad("architecture", "ap_window must be at most 60");
-  if (a.window != 60) return bad("architecture", "window must be 60 (the pipeline's window)");
+  const auto window = static_cast<int>(kWindowTicks);
+  if (a.ap_window > window)
+    return bad("architecture", "ap_window must be at most " + std::to_string(window));
+  if (a.window != window)
+    return bad("architecture",
+               "window must be " + std::to_string(window) + " (the pipeline's window)");
   m.weights = std::move(file);
   return m;
 }

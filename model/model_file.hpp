@@ -4,17 +4,21 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
+#include "core/conventions.hpp"
 #include "core/result.hpp"
 #include "core/safetensors.hpp"
 #include "pipeline/features.hpp"
 
 namespace sparsebody {
 
-enum class ModelKind { sparsebody, lstm, avatarposer };
+// ik: the built-in non-learnt baseline (model/ik_baseline.hpp), which has no weight file.
+enum class ModelKind { sparsebody, lstm, avatarposer, ik };
+std::string_view to_string(ModelKind k);
 
 struct Architecture {
-  int window = 60;  // sparse encoder window
+  int window = static_cast<int>(kWindowTicks);  // sparse encoder window
   int d_model = 64, heads = 4, ff = 128, encoder_layers = 2;
   int me_mapped = 64, lstm_hidden = 128, lstm_layers = 3, me_cadence = 5;
   // Ticks the LSTM runs on a stream's first tick before that tick itself (optional key;
@@ -23,15 +27,22 @@ struct Architecture {
   int ap_window = 40, ap_d_model = 256, ap_heads = 8, ap_ff = 512, ap_layers = 3;
 };
 
-struct ModelFile {
+// What a model is, from its file's metadata: everything but the weights.
+struct ModelInfo {
+  std::string source;  // the file it was loaded from ("" for the IK baseline)
   ModelKind kind = ModelKind::sparsebody;
   Architecture arch;
-  double rate_hz = 30.0;
+  double rate_hz = kModelRateHz;
   std::string data_hash;
   // Which velocity features it was trained on (metadata "velocity_source"; absent: world).
   // replay computes features to match; eval refuses data that does not match. Normalised
   // models are the model card's ablation; a live daemon must refuse them.
   VelocitySource velocity_source = VelocitySource::world;
+};
+
+// A weight file as read: its description and the bytes of its tensors. The layers copy
+// what they need (model/body_model.hpp), after which the file can be dropped.
+struct ModelFile : ModelInfo {
   SafetensorsFile weights;
 
   // The float tensor `name` with exactly `shape`, or an Error naming file and tensor.

@@ -7,7 +7,7 @@
 
 namespace sparsebody {
 
-void window_rows(const ModelWindow& window, int count, nn::MatrixRM& rows) {
+void window_rows(const ModelWindow& window, int count, nn::MatrixRM& rows) noexcept {
   const auto have = static_cast<int>(window.size());
   for (int r = 0; r < count; ++r) {
     const int from = std::clamp(have - count + r, 0, have - 1);
@@ -18,6 +18,8 @@ void window_rows(const ModelWindow& window, int count, nn::MatrixRM& rows) {
 
 Status WindowEncoder::load(const ModelFile& f, const std::string& prefix, int in_dim, int window,
                            int d, int heads, int ff, int layers) {
+  window_ = window;
+  d_ = d;
   if (auto s = input_.load(f, prefix + ".input", in_dim, d); !s) return s;
   auto q = f.tensor(prefix + ".query", {d});
   if (!q) return q.error();
@@ -35,54 +37,89 @@ Status WindowEncoder::load(const ModelFile& f, const std::string& prefix, int in
   layers_.resize(static_cast<std::size_t>(layers));
   for (int k = 0; k < layers; ++k) {
     const std::string name = prefix + ".layers." + std::to_string(k);
-    if (auto s = layers_[static_cast<std::size_t>(k)].load(f, name, d, heads, ff, window + 1,
+    if (auto s = layers_[static_cast<std::size_t>(k)].load(f, name, d, heads, ff,
                                                            nn::Activation::gelu);
         !s)
       return s;
   }
-  projected_.resize(window, d);
-  tokens_.resize(window + 1, d);
-  out_.resize(d);
   return Ok{};
 }
 
-const nn::Vector& WindowEncoder::forward(const nn::MatrixRM& frames) {
-  run_stages(0, stage_count(), frames);
-  return result();
+WindowEncoder::Scratch WindowEncoder::make_scratch() const {
+  Scratch s;
+  s.tokens.resize(window_ + 1, d_);
+  for (const auto& layer : layers_) s.layers.push_back(layer.make_scratch(window_ + 1));
+  s.out.resize(d_);
+  return s;
 }
 
-void WindowEncoder::run_stages(int first, int last, const nn::MatrixRM& frames) {
+const nn::Vector& WindowEncoder::forward(const nn::MatrixRM& frames, Scratch& s) const noexcept {
+  run_stages(0, stage_count(), frames, s);
+  return result(s);
+}
+
+void WindowEncoder::run_stages(int first, int last, const nn::MatrixRM& frames,
+                               Scratch& s) const noexcept {
   for (int stage = first; stage < last; ++stage) {
     if (stage == 0) {
-      input_.forward_rows(frames, projected_);
-      tokens_.row(0) = query_.transpose();
-      tokens_.bottomRows(projected_.rows()) = projected_;
-      tokens_ += positions_;
+      input_.forward_rows(frames, s.tokens.bottomRows(window_));
+      s.tokens.row(0) = query_.transpose();
+      s.tokens += positions_;
       continue;
     }
     const auto index = static_cast<std::size_t>((stage - 1) / 2);
     // Only the query token's output is read after the last layer: compute just that row.
-    const Eigen::Index rows = index + 1 == layers_.size() ? 1 : -1;
+    const nn::Rows rows = index + 1 == layers_.size() ? nn::Rows{0, 1} : nn::Rows{};
     if ((stage - 1) % 2 == 0)
-      layers_[index].forward_attention(tokens_, rows);
+      layers_[index].forward_attention(s.tokens, rows, s.layers[index]);
     else
-      layers_[index].forward_feed_forward(tokens_, rows);
+      layers_[index].forward_feed_forward(s.tokens, rows, s.layers[index]);
   }
 }
 
-const nn::Vector& WindowEncoder::result() {
-  out_ = tokens_.row(0).transpose();
-  return out_;
+const nn::Vector& WindowEncoder::result(Scratch& s) const noexcept {
+  s.out = s.tokens.row(0).transpose();
+  return s.out;
 }
 
 namespace {
 
+// The parameters of a file's tensors that the networks read (the test fixtures' "test."
+// reference tensors are not parameters).
+std::size_t file_parameters(const ModelFile& f) {
+  std::size_t n = 0;
+  for (const auto& [name, t] : f.weights.tensors())
+    if (name.rfind("test.", 0) != 0) n += static_cast<std::size_t>(t.element_count());
+  return n;
+}
+
 class SparsebodyNetwork final : public PoseNetwork {
  public:
+  struct State final : NetworkState {
+    WindowEncoder::Scratch encoder;
+    nn::Lstm::State lstm;
+    nn::MatrixRM rows;
+    nn::Vector me, input, pose;
+    int cadence = 1;
+    int default_cadence = 1;
+    std::uint64_t ticks = 0;
+    bool job_running = false;
+
+    void reset() noexcept override {
+      nn::Lstm::reset(lstm);
+      ticks = 0;
+      job_running = false;
+    }
+    void set_embedding_cadence(int t) noexcept override {
+      cadence = t > 0 ? t : default_cadence;
+      job_running = false;  // a job's stages are shared out for the old cadence
+    }
+    int embedding_cadence() const noexcept override { return cadence; }
+  };
+
   Status load(const ModelFile& f) {
     const Architecture& a = f.arch;
-    cadence_ = a.me_cadence;
-    window_ = a.window;
+    arch_ = a;
     if (auto s = encoder_.load(f, "encoder.encoder", static_cast<int>(kFeatureCount), a.window,
                                a.d_model, a.heads, a.ff, a.encoder_layers);
         !s)
@@ -93,69 +130,76 @@ class SparsebodyNetwork final : public PoseNetwork {
         !s)
       return s;
     if (auto s = head_.load(f, "sequence.head", a.lstm_hidden, kPoseValues); !s) return s;
-    rows_.resize(a.window, static_cast<Eigen::Index>(kFeatureCount));
-    me_ = nn::Vector::Zero(a.d_model);
-    input_.resize(a.me_mapped + static_cast<int>(kFeatureCount));
-    pose_.resize(kPoseValues);
+    parameters_ = file_parameters(f);
     return Ok{};
   }
-  void reset() override {
-    lstm_.reset();
-    ticks_ = 0;
-    job_running_ = false;
+
+  std::unique_ptr<NetworkState> make_state() const override {
+    auto s = std::make_unique<State>();
+    s->encoder = encoder_.make_scratch();
+    s->lstm = lstm_.make_state();
+    s->rows.resize(arch_.window, static_cast<Eigen::Index>(kFeatureCount));
+    s->me = nn::Vector::Zero(arch_.d_model);
+    s->input.resize(arch_.me_mapped + static_cast<int>(kFeatureCount));
+    s->pose.resize(kPoseValues);
+    s->cadence = s->default_cadence = arch_.me_cadence;
+    return s;
   }
-  void set_embedding_cadence(int ticks) override {
-    cadence_ = ticks > 0 ? ticks : 1;
-    job_running_ = false;  // a job's stages are shared out for the old cadence
-  }
-  int embedding_cadence() const override { return cadence_; }
-  void step(const ModelWindow& window, PoseVector& out) override {
-    update_embedding(window);
-    ++ticks_;
+
+  void step(NetworkState& base, const ModelWindow& window, const Skeleton& /*skeleton*/,
+            PoseVector& out) const noexcept override {
+    auto& s = static_cast<State&>(base);
+    update_embedding(window, s);
+    ++s.ticks;
     const auto mapped = mapper_.out();
-    mapper_.forward(me_, input_.head(mapped));
+    mapper_.forward(s.me, s.input.head(mapped));
     const FeatureFrame& x = window.newest();
     for (std::size_t k = 0; k < kFeatureCount; ++k)
-      input_[mapped + static_cast<Eigen::Index>(k)] = x[k];
-    head_.forward(lstm_.step(input_), pose_);
-    std::copy(pose_.data(), pose_.data() + kPoseValues, out.begin());
+      s.input[mapped + static_cast<Eigen::Index>(k)] = x[k];
+    head_.forward(lstm_.step(s.input, s.lstm), s.pose);
+    std::copy(s.pose.data(), s.pose.data() + kPoseValues, out.begin());
   }
+
+  std::size_t parameters() const override { return parameters_; }
 
  private:
   // model/embedding_schedule.hpp: inline at stream start and at cadence 1, otherwise a
   // job over the window of tick k = N, 2N, ... whose stages are shared out over N ticks.
-  void update_embedding(const ModelWindow& window) {
-    if (ticks_ == 0 || cadence_ == 1) {
-      window_rows(window, window_, rows_);
-      me_ = encoder_.forward(rows_);
+  void update_embedding(const ModelWindow& window, State& s) const noexcept {
+    if (s.ticks == 0 || s.cadence == 1) {
+      window_rows(window, arch_.window, s.rows);
+      s.me = encoder_.forward(s.rows, s.encoder);
       return;
     }
-    const auto slot = static_cast<int>(ticks_ % static_cast<std::uint64_t>(cadence_));
+    const auto slot = static_cast<int>(s.ticks % static_cast<std::uint64_t>(s.cadence));
     if (slot == 0) {
-      window_rows(window, window_, rows_);  // the job's window, kept until it finishes
-      job_running_ = true;
+      window_rows(window, arch_.window, s.rows);  // the job's window, kept until it finishes
+      s.job_running = true;
     }
-    if (!job_running_) return;
-    const StageRange r = stages_for_slot(slot, cadence_, encoder_.stage_count());
-    encoder_.run_stages(r.first, r.last, rows_);
-    if (slot == cadence_ - 1) {
-      me_ = encoder_.result();
-      job_running_ = false;
+    if (!s.job_running) return;
+    const StageRange r = stages_for_slot(slot, s.cadence, encoder_.stage_count());
+    encoder_.run_stages(r.first, r.last, s.rows, s.encoder);
+    if (slot == s.cadence - 1) {
+      s.me = encoder_.result(s.encoder);
+      s.job_running = false;
     }
   }
 
+  Architecture arch_;
   WindowEncoder encoder_;
   nn::Linear mapper_, head_;
   nn::Lstm lstm_;
-  nn::MatrixRM rows_;
-  nn::Vector me_, input_, pose_;
-  int cadence_ = 1, window_ = 60;
-  std::uint64_t ticks_ = 0;
-  bool job_running_ = false;
+  std::size_t parameters_ = 0;
 };
 
 class LstmNetwork final : public PoseNetwork {
  public:
+  struct State final : NetworkState {
+    nn::Lstm::State lstm;
+    nn::Vector input, pose;
+    void reset() noexcept override { nn::Lstm::reset(lstm); }
+  };
+
   Status load(const ModelFile& f) {
     const Architecture& a = f.arch;
     if (auto s = lstm_.load(f, "sequence.lstm", static_cast<int>(kFeatureCount), a.lstm_hidden,
@@ -163,37 +207,56 @@ class LstmNetwork final : public PoseNetwork {
         !s)
       return s;
     if (auto s = head_.load(f, "sequence.head", a.lstm_hidden, kPoseValues); !s) return s;
-    input_.resize(static_cast<Eigen::Index>(kFeatureCount));
-    pose_.resize(kPoseValues);
+    parameters_ = file_parameters(f);
     return Ok{};
   }
-  void reset() override { lstm_.reset(); }
-  void step(const ModelWindow& window, PoseVector& out) override {
-    const FeatureFrame& x = window.newest();
-    for (std::size_t k = 0; k < kFeatureCount; ++k) input_[static_cast<Eigen::Index>(k)] = x[k];
-    head_.forward(lstm_.step(input_), pose_);
-    std::copy(pose_.data(), pose_.data() + kPoseValues, out.begin());
+
+  std::unique_ptr<NetworkState> make_state() const override {
+    auto s = std::make_unique<State>();
+    s->lstm = lstm_.make_state();
+    s->input.resize(static_cast<Eigen::Index>(kFeatureCount));
+    s->pose.resize(kPoseValues);
+    return s;
   }
+
+  void step(NetworkState& base, const ModelWindow& window, const Skeleton& /*skeleton*/,
+            PoseVector& out) const noexcept override {
+    auto& s = static_cast<State&>(base);
+    const FeatureFrame& x = window.newest();
+    for (std::size_t k = 0; k < kFeatureCount; ++k) s.input[static_cast<Eigen::Index>(k)] = x[k];
+    head_.forward(lstm_.step(s.input, s.lstm), s.pose);
+    std::copy(s.pose.data(), s.pose.data() + kPoseValues, out.begin());
+  }
+
+  std::size_t parameters() const override { return parameters_; }
 
  private:
   nn::Lstm lstm_;
   nn::Linear head_;
-  nn::Vector input_, pose_;
+  std::size_t parameters_ = 0;
 };
 
 class AvatarPoserNetwork final : public PoseNetwork {
  public:
+  struct State final : NetworkState {
+    nn::MatrixRM rows, tokens;
+    std::vector<nn::EncoderLayer::Scratch> layers;
+    nn::Vector last, hidden, global, local;
+    void reset() noexcept override {}
+  };
+
   Status load(const ModelFile& f) {
     const Architecture& a = f.arch;
     window_ = a.ap_window;
+    d_ = a.ap_d_model;
     if (auto s = input_.load(f, "avatarposer.input", static_cast<int>(kFeatureCount), a.ap_d_model);
         !s)
       return s;
     layers_.resize(static_cast<std::size_t>(a.ap_layers));
     for (int k = 0; k < a.ap_layers; ++k) {
       const std::string name = "avatarposer.layers." + std::to_string(k);
-      if (auto s = layers_[static_cast<std::size_t>(k)].load(
-              f, name, a.ap_d_model, a.ap_heads, a.ap_ff, a.ap_window, nn::Activation::relu);
+      if (auto s = layers_[static_cast<std::size_t>(k)].load(f, name, a.ap_d_model, a.ap_heads,
+                                                             a.ap_ff, nn::Activation::relu);
           !s)
         return s;
     }
@@ -202,36 +265,51 @@ class AvatarPoserNetwork final : public PoseNetwork {
     if (auto s = global2_.load(f, "avatarposer.global_head.2", d, 6); !s) return s;
     if (auto s = local1_.load(f, "avatarposer.local_head.0", d, d); !s) return s;
     if (auto s = local2_.load(f, "avatarposer.local_head.2", d, kPoseValues - 6); !s) return s;
-    rows_.resize(window_, static_cast<Eigen::Index>(kFeatureCount));
-    tokens_.resize(window_, d);
-    last_.resize(d);
-    hidden_.resize(d);
-    global_.resize(6);
-    local_.resize(kPoseValues - 6);
+    parameters_ = file_parameters(f);
     return Ok{};
   }
-  void reset() override {}
-  void step(const ModelWindow& window, PoseVector& out) override {
-    window_rows(window, window_, rows_);
-    input_.forward_rows(rows_, tokens_);
-    for (auto& layer : layers_) layer.forward(tokens_);
-    last_ = tokens_.row(window_ - 1).transpose();
-    global1_.forward(last_, hidden_);
-    nn::activate(hidden_, nn::Activation::relu);
-    global2_.forward(hidden_, global_);
-    local1_.forward(last_, hidden_);
-    nn::activate(hidden_, nn::Activation::relu);
-    local2_.forward(hidden_, local_);
-    std::copy(global_.data(), global_.data() + 6, out.begin());
-    std::copy(local_.data(), local_.data() + kPoseValues - 6, out.begin() + 6);
+
+  std::unique_ptr<NetworkState> make_state() const override {
+    auto s = std::make_unique<State>();
+    s->rows.resize(window_, static_cast<Eigen::Index>(kFeatureCount));
+    s->tokens.resize(window_, d_);
+    for (const auto& layer : layers_) s->layers.push_back(layer.make_scratch(window_));
+    s->last.resize(d_);
+    s->hidden.resize(d_);
+    s->global.resize(6);
+    s->local.resize(kPoseValues - 6);
+    return s;
   }
 
+  void step(NetworkState& base, const ModelWindow& window, const Skeleton& /*skeleton*/,
+            PoseVector& out) const noexcept override {
+    auto& s = static_cast<State&>(base);
+    window_rows(window, window_, s.rows);
+    input_.forward_rows(s.rows, s.tokens);
+    // The heads read the newest token only: the last layer computes just that row.
+    for (std::size_t k = 0; k < layers_.size(); ++k) {
+      const nn::Rows rows = k + 1 == layers_.size() ? nn::Rows{window_ - 1, 1} : nn::Rows{};
+      layers_[k].forward_attention(s.tokens, rows, s.layers[k]);
+      layers_[k].forward_feed_forward(s.tokens, rows, s.layers[k]);
+    }
+    s.last = s.tokens.row(window_ - 1).transpose();
+    global1_.forward(s.last, s.hidden);
+    nn::activate(s.hidden, nn::Activation::relu);
+    global2_.forward(s.hidden, s.global);
+    local1_.forward(s.last, s.hidden);
+    nn::activate(s.hidden, nn::Activation::relu);
+    local2_.forward(s.hidden, s.local);
+    std::copy(s.global.data(), s.global.data() + 6, out.begin());
+    std::copy(s.local.data(), s.local.data() + kPoseValues - 6, out.begin() + 6);
+  }
+
+  std::size_t parameters() const override { return parameters_; }
+
  private:
-  int window_ = 40;
+  int window_ = 40, d_ = 256;
   nn::Linear input_, global1_, global2_, local1_, local2_;
   std::vector<nn::EncoderLayer> layers_;
-  nn::MatrixRM rows_, tokens_;
-  nn::Vector last_, hidden_, global_, local_;
+  std::size_t parameters_ = 0;
 };
 
 template <class Net>
@@ -251,6 +329,8 @@ Result<std::unique_ptr<PoseNetwork>> make_network(const ModelFile& file) {
       return build<LstmNetwork>(file);
     case ModelKind::avatarposer:
       return build<AvatarPoserNetwork>(file);
+    case ModelKind::ik:
+      break;
   }
   return Error{"unknown model kind"};
 }

@@ -1,6 +1,7 @@
 // How the aligner turns device samples into ticks, and what it accepts.
 #pragma once
 
+#include "core/conventions.hpp"
 #include "core/time.hpp"
 
 namespace sparsebody {
@@ -12,7 +13,7 @@ enum class LatePolicy {
 };
 
 struct AlignerConfig {
-  double rate_hz = 60.0;  // the model's tick rate
+  double rate_hz = kModelRateHz;  // the model's tick rate
   LatePolicy policy = LatePolicy::wait;
   TimeNs max_extrapolation_ns = 20'000'000;  // extrapolate: furthest beyond the newest sample
   TimeNs lost_after_ns = 250'000'000;        // a device silent this long is lost

@@ -43,7 +43,6 @@ class FeatureWindow {
   std::size_t size_ = 0;
 };
 
-inline constexpr std::size_t kModelWindow = 60;
-using ModelWindow = FeatureWindow<kModelWindow>;
+using ModelWindow = FeatureWindow<kWindowTicks>;
 
 }  // namespace sparsebody

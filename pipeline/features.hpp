@@ -16,11 +16,11 @@
 #include <string>
 #include <string_view>
 
+#include "core/conventions.hpp"
 #include "pipeline/aligned_frame.hpp"
 
 namespace sparsebody {
 
-inline constexpr std::size_t kFeatureCount = 54;
 inline constexpr std::size_t kPositionOffset = 0;
 inline constexpr std::size_t kVelocityOffset = 9;
 inline constexpr std::size_t kRotationOffset = 18;

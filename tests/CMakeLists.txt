@@ -12,26 +12,43 @@ sparsebody_test(core_tests
   core/rotation_test.cpp core/skeleton_test.cpp core/forward_kinematics_test.cpp)
 target_link_libraries(core_tests PRIVATE sparsebody_core)
 
-sparsebody_test(sim_tests
-  sim/source_bvh_fixture.cpp sim/bvh_reader_test.cpp sim/bvh_writer_test.cpp
-  sim/length_units_test.cpp sim/retarget_test.cpp sim/resample_test.cpp
-  sim/device_simulator_test.cpp sim/device_log_test.cpp)
-target_link_libraries(sim_tests PRIVATE sparsebody_sim)
+sparsebody_test(mocap_tests
+  mocap/source_bvh_fixture.cpp mocap/bvh_reader_test.cpp mocap/bvh_writer_test.cpp
+  mocap/length_units_test.cpp mocap/retarget_test.cpp mocap/resample_test.cpp)
+target_link_libraries(mocap_tests PRIVATE sparsebody_mocap)
+
+sparsebody_test(drivers_tests
+  drivers/device_simulator_test.cpp drivers/device_log_test.cpp drivers/recorded_source_test.cpp)
+target_link_libraries(drivers_tests PRIVATE sparsebody_drv_simulated sparsebody_drv_device_log
+  sparsebody_mocap)
 
 sparsebody_test(pipeline_tests
   pipeline/aligner_test.cpp pipeline/features_test.cpp pipeline/feature_window_test.cpp
   pipeline/calibration_test.cpp)
-target_link_libraries(pipeline_tests PRIVATE sparsebody_pipeline sparsebody_sim)
+# The offline rule is the tracker's offline replay (tests/support/offline_alignment.hpp).
+target_link_libraries(pipeline_tests PRIVATE sparsebody_tracker sparsebody_drv_simulated
+  sparsebody_mocap)
 
-# Their own binaries: they replace the global operator new to count allocations, which
-# the sanitizers' own allocator forbids, so the sanitizer build leaves them out.
+sparsebody_test(tracker_tests tracker/body_tracker_test.cpp)
+target_link_libraries(tracker_tests PRIVATE sparsebody_tracker sparsebody_drv_simulated
+  sparsebody_mocap)
+target_compile_definitions(tracker_tests PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Their own binaries: they replace malloc to count allocations, which the sanitizers' own
+# allocator forbids, so the sanitizer build leaves them out.
 if(NOT SPARSEBODY_SANITIZERS)
   sparsebody_test(pipeline_no_allocation_test pipeline/no_allocation_test.cpp)
   target_link_libraries(pipeline_no_allocation_test PRIVATE sparsebody_pipeline)
+  sparsebody_test(tracker_no_allocation_test tracker/no_allocation_test.cpp)
+  target_link_libraries(tracker_no_allocation_test PRIVATE sparsebody_tracker
+    sparsebody_drv_simulated sparsebody_mocap)
+  target_compile_definitions(tracker_no_allocation_test PRIVATE
+    SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
-sparsebody_test(cli_tests cli/cli_test.cpp cli/features_cli_test.cpp sim/source_bvh_fixture.cpp)
-target_link_libraries(cli_tests PRIVATE sparsebody_sim sparsebody_pipeline)
+sparsebody_test(cli_tests cli/cli_test.cpp cli/features_cli_test.cpp mocap/source_bvh_fixture.cpp)
+target_link_libraries(cli_tests PRIVATE sparsebody_mocap sparsebody_drv_simulated
+  sparsebody_drv_device_log sparsebody_pipeline)
 target_compile_definitions(cli_tests PRIVATE SPARSEBODY_CLI="$<TARGET_FILE:sparsebody>")
 add_dependencies(cli_tests sparsebody)
 
@@ -49,8 +66,3 @@ add_test(NAME training_units
   COMMAND /usr/bin/python3 -m unittest discover -s tests -t .
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/training)
 
-if(NOT SPARSEBODY_SANITIZERS)
-  sparsebody_test(model_no_allocation_test model/no_allocation_test.cpp)
-  target_link_libraries(model_no_allocation_test PRIVATE sparsebody_model)
-  target_compile_definitions(model_no_allocation_test PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()

@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../sim/source_bvh_fixture.hpp"
+#include "../mocap/source_bvh_fixture.hpp"
 #include "run_cli.hpp"
 #include "../support/temp_dir.hpp"
-#include "sim/demo_motion.hpp"
-#include "sim/device_log.hpp"
+#include "mocap/demo_motion.hpp"
+#include "drivers/device_log/device_log.hpp"
 
 namespace sparsebody {
 namespace {

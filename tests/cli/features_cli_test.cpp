@@ -10,9 +10,9 @@
 #include "core/rotation.hpp"
 #include "run_cli.hpp"
 #include "../support/temp_dir.hpp"
-#include "sim/demo_motion.hpp"
-#include "sim/device_log.hpp"
-#include "sim/device_simulator.hpp"
+#include "mocap/demo_motion.hpp"
+#include "drivers/device_log/device_log.hpp"
+#include "drivers/simulated/device_simulator.hpp"
 
 namespace sparsebody {
 namespace {

@@ -50,9 +50,12 @@ TEST(EmbeddingSchedule, StagedEncoderPassEqualsTheWholePass) {
                         a.d_model, a.heads, a.ff, a.encoder_layers)
                     .ok());
   nn::MatrixRM frames = nn::MatrixRM::Random(a.window, static_cast<Eigen::Index>(kFeatureCount));
-  const nn::Vector want = whole.forward(frames);
-  for (int stage = 0; stage < staged.stage_count(); ++stage) staged.run_stages(stage, stage + 1, frames);
-  const nn::Vector& got = staged.result();
+  auto whole_scratch = whole.make_scratch();
+  auto staged_scratch = staged.make_scratch();
+  const nn::Vector want = whole.forward(frames, whole_scratch);
+  for (int stage = 0; stage < staged.stage_count(); ++stage)
+    staged.run_stages(stage, stage + 1, frames, staged_scratch);
+  const nn::Vector& got = staged.result(staged_scratch);
   ASSERT_EQ(got.size(), want.size());
   for (Eigen::Index k = 0; k < got.size(); ++k) EXPECT_EQ(got[k], want[k]) << k;
 }

@@ -2,7 +2,7 @@
 // writes (small random networks, inputs, and PyTorch's streaming outputs).
 #include <gtest/gtest.h>
 
-#include "model/body_estimator.hpp"
+#include "model/body_stream.hpp"
 
 namespace sparsebody {
 namespace {
@@ -47,11 +47,12 @@ TEST_P(Parity, RawOutputsMatchPyTorch) {
   const auto expected = x.file.weights.find("test.rot6d")->as_f32();
   ModelWindow window;
   PoseVector out{};
+  const auto state = net.value()->make_state();
   double worst = 0.0;
   for (std::size_t t = 0; t < x.features.size(); ++t) {
     window.push(x.features[t]);
-    net.value()->step(window, out);
-    for (int k = 0; k < kPoseValues; ++k)
+    net.value()->step(*state, window, x.skeleton, out);
+    for (std::size_t k = 0; k < kPoseValues; ++k)
       worst =
           std::max(worst, static_cast<double>(std::abs(out[k] - expected[t * kPoseValues + k])));
   }
@@ -62,12 +63,16 @@ TEST_P(Parity, JointsMatchPyTorchWithinOneMillimetre) {
   Fixture x = load(GetParam());
   const auto world = x.file.weights.find("test.joints_world")->as_f32();
   const auto local = x.file.weights.find("test.joints_local")->as_f32();
-  auto est = BodyEstimator::from_file(std::move(x.file), x.skeleton);
-  ASSERT_TRUE(est.ok()) << est.error().message;
-  BodyPose pose;
+  auto model = BodyModel::from_file(x.file);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  // Two streams of one model, interleaved tick by tick: each must match PyTorch alone, so
+  // no state is shared between streams.
+  BodyStream stream(model.value(), x.skeleton), other(model.value(), x.skeleton);
+  BodyPose pose, other_pose;
   double worst_world = 0.0, worst_local = 0.0;
   for (std::size_t t = 0; t < x.features.size(); ++t) {
-    est.value().push(x.features[t], x.head[t], true, pose);
+    stream.push(x.features[t], x.head[t], true, pose);
+    other.push(x.features[x.features.size() - 1 - t], x.head[t], true, other_pose);
     for (std::size_t j = 0; j < kJointCount; ++j)
       for (int k = 0; k < 3; ++k) {
         const std::size_t i = (t * kJointCount + j) * 3 + static_cast<std::size_t>(k);

@@ -6,13 +6,20 @@
 #include <limits>
 #include <random>
 
-#include "pipeline/offline.hpp"
+#include "../support/offline_alignment.hpp"
 #include "trajectories.hpp"
 
 namespace sparsebody {
 namespace {
 
 using testing::constant_velocity;
+
+// The tests below were written for a 60 Hz grid, twice the model's default rate.
+const AlignerConfig kConfig60 = [] {
+  AlignerConfig c;
+  c.rate_hz = 60.0;
+  return c;
+}();
 
 const Vec3 kV0(0.5, 0.1, 1.2), kV1(-0.4, 0.3, 0.8), kV2(0.2, -0.5, 1.0);
 
@@ -32,7 +39,7 @@ void expect_exact(const AlignedFrame& f, const std::array<testing::Trajectory, k
 TEST(OfflineAlignment, TickGridFollowsTheDocumentedRule) {
   const auto timing = testing::typical_timing();
   const auto samples = testing::sample_devices(linear(), timing, 3.0);
-  const auto a = align_offline(samples, AlignerConfig{});
+  const auto a = testing::align_offline(samples, kConfig60);
   std::array<TimeNs, kDeviceCount> first{}, last{};
   first.fill(std::numeric_limits<TimeNs>::max());
   for (const auto& s : samples) {
@@ -64,7 +71,7 @@ TEST(OfflineAlignment, IrregularSampleInstantsStillInterpolateExactly) {
   }
   std::stable_sort(samples.begin(), samples.end(),
                    [](const auto& a, const auto& b) { return a.t_ns < b.t_ns; });
-  const auto a = align_offline(samples, AlignerConfig{});
+  const auto a = testing::align_offline(samples, kConfig60);
   EXPECT_GT(a.frames.size(), 100u);
   for (const auto& f : a.frames) expect_exact(f, traj);
 }
@@ -76,7 +83,7 @@ TEST(OfflineAlignment, ClockOffsetDelaysOnlyThatDevice) {
     if (s.device == DeviceRole::left_hand) s.t_ns += kOffset;
   std::stable_sort(samples.begin(), samples.end(),
                    [](const auto& a, const auto& b) { return a.t_ns < b.t_ns; });
-  const auto a = align_offline(samples, AlignerConfig{});
+  const auto a = testing::align_offline(samples, kConfig60);
   ASSERT_FALSE(a.frames.empty());
   for (const auto& f : a.frames) expect_exact(f, linear(), {0, kOffset, 0});
 }
@@ -88,7 +95,7 @@ TEST(OfflineAlignment, ShortDropoutsInterpolateLongOnesAreLostAndRecover) {
     const double t = ns_to_seconds(s.t_ns);
     return s.device == DeviceRole::right_hand && ((t > 1.0 && t < 1.1) || (t > 2.0 && t < 2.6));
   });
-  const auto a = align_offline(samples, AlignerConfig{});
+  const auto a = testing::align_offline(samples, kConfig60);
   std::size_t lost = 0;
   for (const auto& f : a.frames) {
     const double t = ns_to_seconds(f.t_ns);
@@ -147,7 +154,7 @@ TEST(Aligner, ClockJumpsResetTheBufferAndTicksResume) {
   for (auto& s : after) s.t_ns += 50 * kNsPerSecond;  // the clock leaps 50 s ahead
   std::vector<DeviceSample> all = before;
   all.insert(all.end(), after.begin(), after.end());
-  auto a = align_offline(all, AlignerConfig{});
+  auto a = testing::align_offline(all, kConfig60);
   EXPECT_EQ(a.stats.clock_jumps, 1u);
   std::size_t restarts = 0;
   for (const auto& f : a.frames) restarts += f.index == 0;
@@ -158,7 +165,7 @@ TEST(Aligner, ClockJumpsResetTheBufferAndTicksResume) {
   for (auto& s : after) s.t_ns -= 70 * kNsPerSecond;
   all = before;
   all.insert(all.end(), after.begin(), after.end());
-  a = align_offline(all, AlignerConfig{});
+  a = testing::align_offline(all, kConfig60);
   EXPECT_EQ(a.stats.clock_jumps, 1u);
   EXPECT_LT(a.frames.back().t_ns, 0);
 }
@@ -197,7 +204,7 @@ LiveRun replay_live(const std::vector<DeviceSample>& samples, AlignerConfig conf
 
 TEST(LiveAlignment, WaitPolicyLatencyIsBoundedBySlowestDevicePeriod) {
   const auto samples = testing::sample_devices(linear(), testing::typical_timing(), 3.0);
-  const auto run = replay_live(samples, AlignerConfig{}, false);
+  const auto run = replay_live(samples, kConfig60, false);
   ASSERT_GT(run.frames.size(), 150u);
   TimeNs worst = 0;
   for (std::size_t i = 0; i < run.frames.size(); ++i) {
@@ -210,7 +217,7 @@ TEST(LiveAlignment, WaitPolicyLatencyIsBoundedBySlowestDevicePeriod) {
 
 TEST(LiveAlignment, ExtrapolatePolicyEmitsOnTimeAndIsExactForLinearMotion) {
   const auto samples = testing::sample_devices(linear(), testing::typical_timing(), 3.0);
-  AlignerConfig config;
+  AlignerConfig config = kConfig60;
   config.policy = LatePolicy::extrapolate;
   const auto run = replay_live(samples, config, true);
   ASSERT_GT(run.frames.size(), 150u);
@@ -230,7 +237,7 @@ TEST(LiveAlignment, SilentDeviceIsLostThenRecoversWithoutARestart) {
     const double t = ns_to_seconds(s.t_ns);
     return s.device == DeviceRole::head && t > 1.5 && t < 2.5;
   });
-  const auto run = replay_live(samples, AlignerConfig{}, false);
+  const auto run = replay_live(samples, kConfig60, false);
   bool saw_lost = false;
   for (std::size_t i = 0; i < run.frames.size(); ++i) {
     const double t = ns_to_seconds(run.frames[i].t_ns);

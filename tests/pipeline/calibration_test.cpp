@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "core/rotation.hpp"
-#include "pipeline/offline.hpp"
-#include "sim/device_simulator.hpp"
+#include "../support/offline_alignment.hpp"
+#include "drivers/simulated/device_simulator.hpp"
 #include "../support/temp_dir.hpp"
 
 namespace sparsebody {
@@ -33,9 +33,11 @@ Motion stand_then_tpose(const Skeleton& skeleton) {
   return m;
 }
 
-OfflineAlignment aligned_devices(const Motion& m) {
+testing::OfflineAlignment aligned_devices(const Motion& m) {
   SimulatorSettings s = default_simulator_settings();  // default noise and jitter
-  return align_offline(simulate_devices(m, s), AlignerConfig{});
+  AlignerConfig config;
+  config.rate_hz = 60.0;
+  return testing::align_offline(simulate_devices(m, s), config);
 }
 
 TEST(Calibration, RecoversHeightAndArmSpanFromDevices) {

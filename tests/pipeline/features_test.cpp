@@ -4,7 +4,7 @@
 
 #include <numbers>
 
-#include "pipeline/offline.hpp"
+#include "../support/offline_alignment.hpp"
 #include "trajectories.hpp"
 
 namespace sparsebody {
@@ -21,9 +21,9 @@ std::vector<FeatureFrame> features_of(const std::array<testing::Trajectory, kDev
   const auto samples = testing::sample_devices(traj, testing::typical_timing(), seconds);
   AlignerConfig config;
   config.rate_hz = kRate;
-  const auto aligned = align_offline(samples, config);
+  const auto aligned = testing::align_offline(samples, config, velocity);
   EXPECT_GT(aligned.frames.size(), 60u);
-  return compute_features(aligned.frames, velocity);
+  return aligned.features;
 }
 
 TEST(Features, NormalisedVelocitiesLoseTheSharedHorizontalMotion) {
@@ -119,8 +119,10 @@ TEST(Features, PureYawHasClosedForm6d) {
   };
   const auto samples =
       testing::sample_devices({yaw(0.0), yaw(1.0), yaw(-2.0)}, testing::typical_timing(), 2.0);
-  const auto aligned = align_offline(samples, AlignerConfig{});
-  const auto f = compute_features(aligned.frames);
+  AlignerConfig config;
+  config.rate_hz = kRate;
+  const auto aligned = testing::align_offline(samples, config);
+  const auto& f = aligned.features;
   const double step = yaw_rate / kRate;
   for (std::size_t i = 1; i < f.size(); ++i) {
     const double t = ns_to_seconds(aligned.frames[i].t_ns);

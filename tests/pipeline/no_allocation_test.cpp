@@ -1,9 +1,9 @@
-// Proves the per-tick path allocates nothing: every operator new in this binary is
-// counted, and the steady-state loop (push samples, pull ticks, compute features, push
+// Proves the aligner's per-tick path allocates nothing: every malloc in this binary is
+// counted (tests/support/malloc_counter.hpp), and the steady-state loop (push samples, pull ticks, compute features, push
 // into the 60-frame window) must not move the count.
 #include <gtest/gtest.h>
 
-#include "../support/counting_allocator.hpp"
+#include "../support/malloc_counter.hpp"
 #include "pipeline/aligner.hpp"
 #include "pipeline/feature_window.hpp"
 #include "trajectories.hpp"
@@ -36,7 +36,7 @@ TEST(PipelineRealTime, NoHeapAllocationPerTick) {
       }
     }
     EXPECT_EQ(testing::allocations() - before, 0);
-    EXPECT_GT(ticks, 250u);
+    EXPECT_GT(ticks, 120u);  // 5 s at 30 Hz
   }
 }
 

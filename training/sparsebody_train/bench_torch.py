@@ -11,6 +11,7 @@ import time
 import numpy as np
 import torch
 
+from .conventions import FEATURES
 from .export import load_weight_file
 from .inference import causal_windows
 
@@ -25,7 +26,7 @@ def main(argv=None):
     torch.set_num_threads(args.threads)
     kind, arch, parts = load_weight_file(args.model)
     rng = np.random.default_rng(1)
-    feats = (rng.standard_normal((args.frames, 54)) * 0.3).astype(np.float32)
+    feats = (rng.standard_normal((args.frames, FEATURES)) * 0.3).astype(np.float32)
     cadence = args.cadence or arch["me_cadence"]
     times = []
     with torch.no_grad():

@@ -13,6 +13,7 @@ import numpy as np
 import torch
 
 from . import checkpoints, safetensors_io
+from .conventions import FEATURES, JOINTS, RATE_HZ
 from .inference import body_from_6d, predict_avatarposer, predict_lstm, predict_sparsebody
 from .models import DEFAULT_ARCH, AvatarPoser, SequenceModel, SparseEncoder
 
@@ -130,16 +131,16 @@ def write_parity_fixtures(out_dir, frames=80, seed=3):
                 lstm_hidden=12, lstm_layers=2, me_cadence=3, ap_d_model=16, ap_heads=4, ap_ff=20,
                 ap_layers=2)
     os.makedirs(out_dir, exist_ok=True)
-    features = (rng.standard_normal((frames, 54)) * 0.5).astype(np.float32)
+    features = (rng.standard_normal((frames, FEATURES)) * 0.5).astype(np.float32)
     head = np.cumsum(rng.standard_normal((frames, 3)) * 0.01, axis=0).astype(np.float32) + [0, 1.6, 0]
-    skeleton = (rng.standard_normal((22, 3)) * 0.1).astype(np.float32)
+    skeleton = (rng.standard_normal((JOINTS, 3)) * 0.1).astype(np.float32)
     for kind in MODELS:
         parts = build(kind, arch)
         for m in parts.values():  # larger-than-init weights so errors are not hidden
             for p in m.parameters():
                 p.data.mul_(3.0)
             if hasattr(m, "feature_norm"):  # so the fold at export is tested too
-                m.feature_norm.set(rng.standard_normal(54) * 0.3, 0.2 + rng.random(54))
+                m.feature_norm.set(rng.standard_normal(FEATURES) * 0.3, 0.2 + rng.random(FEATURES))
         # ... but outputs of the size trained 6D values have (about 1), so the 1e-4
         # tolerance means the same thing as for a real model: scale the output layers.
         pose = predict(kind, parts, arch, features)
@@ -157,7 +158,7 @@ def write_parity_fixtures(out_dir, frames=80, seed=3):
                   "test.skeleton": skeleton, "test.rot6d": pose.astype(np.float32),
                   "test.joints_local": local.astype(np.float32), "test.joints_world": world.astype(np.float32)})
         path = os.path.join(out_dir, f"parity_{kind}.safetensors")
-        safetensors_io.write(path, t, metadata(kind, arch, 30.0, "parity-fixture", "parity fixture"))
+        safetensors_io.write(path, t, metadata(kind, arch, RATE_HZ, "parity-fixture", "parity fixture"))
         print(f"export: {path} ({os.path.getsize(path) / 1e3:.0f} kB)")
 
 

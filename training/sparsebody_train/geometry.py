@@ -2,8 +2,9 @@
 columns [R00, R10, R20, R01, R11, R21], Gram-Schmidt decoding, SMPL joint order."""
 import torch
 
+from .conventions import JOINTS  # noqa: F401 (re-exported)
+
 PARENTS = [-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19]
-JOINTS = 22
 HEAD = 15
 LEGS = [4, 5, 7, 8]
 HANDS = [20, 21]

@@ -5,6 +5,7 @@ Gram-Schmidt, FK, and head anchoring on the headset's position."""
 import numpy as np
 import torch
 
+from .conventions import WINDOW
 from .geometry import HEAD, JOINTS, forward_kinematics, rot6d_to_matrix
 
 # Where the headset sits in the head joint's frame: core/device_mounting.hpp.
@@ -40,7 +41,7 @@ def with_warm_up(a, warm_up):
 
 
 @torch.no_grad()
-def predict_sparsebody(encoder, sequence, features, cadence, window=60, warm_up=0):
+def predict_sparsebody(encoder, sequence, features, cadence, window=WINDOW, warm_up=0):
     f = np.array(features, dtype=np.float32)
     source = embedding_source_ticks(len(f), cadence)
     ticks, which = np.unique(source, return_inverse=True)

@@ -5,10 +5,9 @@ import math
 import torch
 from torch import nn
 
-FEATURES = 54
-POSE = 22 * 6          # root global orientation + 21 local rotations, 6D each
+from .conventions import FEATURES, POSE, WINDOW
+
 MOTION = POSE + 3      # plus root translation relative to the window's first frame
-WINDOW = 60
 
 DEFAULT_ARCH = {
     "window": WINDOW,

@@ -1,0 +1,54 @@
+// What every device source does, and nothing more (after Monado's xrt_device): the tracker's
+// callers, the replays and the tests see a source only through this small table. Each
+// source is a library of its own under drivers/, and its creation function
+// (drivers/<source>/<source>_source.hpp) is its only public surface.
+//
+// A source hands over timestamped pose samples tagged with their role (head, left_hand,
+// right_hand), in the world frame of product.md. Live sources read on a thread of their
+// own and hand over through a bounded queue; read() drains it and never blocks.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "core/device_sample.hpp"
+
+namespace sparsebody {
+
+struct SourceInfo {
+  std::string kind;  // "simulated", "device-log", ...
+  std::string name;  // what a user calls it: a file, a take, a device's product name
+  std::string model, serial, firmware;  // where known
+  std::array<bool, kDeviceCount> roles{};  // the roles it reports
+};
+
+struct RoleHealth {
+  std::uint64_t samples = 0;        // handed over
+  double rate_hz = 0.0;             // measured over the samples handed over
+  std::uint64_t dropped = 0;        // lost before the hand-off (sequence gaps, a full queue)
+  std::uint64_t decode_errors = 0;  // reports that could not be decoded
+};
+
+struct SourceHealth {
+  std::array<RoleHealth, kDeviceCount> roles;
+  bool finished = false;
+};
+
+class DeviceSource {
+ public:
+  virtual ~DeviceSource() = default;
+  virtual const SourceInfo& info() const = 0;
+  // Moves up to out.size() samples that are due at `now` (the monotonic clock) into out,
+  // oldest first, and returns how many. Never blocks.
+  virtual std::size_t read(TimeNs now, std::span<DeviceSample> out) = 0;
+  // True once a finite source (a replay) has handed over its last sample.
+  virtual bool finished() const = 0;
+  virtual SourceHealth health() const = 0;
+};
+
+// For callers that read a source to its end regardless of time (offline replays).
+inline constexpr TimeNs kEndOfTime = INT64_MAX;
+
+}  // namespace sparsebody

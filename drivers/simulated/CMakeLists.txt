@@ -1,0 +1,2 @@
+sparsebody_library(sparsebody_drv_simulated STATIC device_simulator.cpp simulated_source.cpp)
+target_link_libraries(sparsebody_drv_simulated PUBLIC sparsebody_drivers)

@@ -1,0 +1,26 @@
+// A finite source (a device log, simulated devices) run through a tracker as fast as
+// possible, by the offline rule of docs/alignment.md: ticks start at the first instant all
+// three devices have a sample, step by 1/rate from there, and end at the last tick all
+// three devices cover; a clock jump ends one such segment and starts another. Each tick is
+// polled at the time of the newest sample, with the tracker's own (wait) policy; a tick
+// beyond some device's last sample is held back until that device reports again in the
+// same segment, and dropped if it never does, so what the caller sees is exactly the
+// segments' covered ticks.
+#pragma once
+
+#include <functional>
+
+#include "tracker/body_tracker.hpp"
+
+namespace sparsebody {
+
+struct OfflineSummary {
+  std::size_t ticks = 0;  // handed to the caller
+  InputStats stats;       // the tracker's input counters; stats.ticks == ticks
+};
+
+using TickSink = std::function<void(const TrackerTick&)>;
+
+OfflineSummary replay_offline(BodyTracker& tracker, DeviceSource& source, const TickSink& on_tick);
+
+}  // namespace sparsebody
