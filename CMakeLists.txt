@@ -40,9 +40,9 @@ function(sparsebody_library name)
   target_link_libraries(${name} PRIVATE sparsebody_warnings)
 endfunction()
 
-# Data flow, left to right: core <- mocap <- drivers (sources) ; core <- pipeline <- model
-# <- tracker (the streaming seam: samples in, bodies out) <- cli. dataset (training export)
-# and eval run the tracker over simulated devices for mocap takes.
+# Data flow, left to right: core <- drivers (device sources); core <- mocap; core <-
+# pipeline <- model <- tracker (the streaming seam, which reads sources) <- cli. dataset
+# (training export) and eval run the tracker over simulated devices for mocap takes.
 add_subdirectory(core)
 add_subdirectory(mocap)
 add_subdirectory(drivers)

@@ -56,7 +56,7 @@ void BM_OfflineFeatures(benchmark::State& state) {
     auto tracker = BodyTracker::create(nullptr);
     frames = replay_offline(tracker.value(), *source, [](const TrackerTick& t) {
                benchmark::DoNotOptimize(t.features);
-             }).ticks;
+             }).value().ticks;
   }
   state.counters["frames_per_s"] = benchmark::Counter(
       static_cast<double>(frames * state.iterations()), benchmark::Counter::kIsRate);

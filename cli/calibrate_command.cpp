@@ -18,7 +18,8 @@ int run_calibrate(const CalibrateOptions& o) {
   if (!source) return fail("calibrate", source.error());
   auto tracker = BodyTracker::create(nullptr);
   if (!tracker) return fail("calibrate", tracker.error());
-  replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {});
+  if (auto r = replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {}); !r)
+    return fail("calibrate", r.error());
   const CalibrationEstimator& estimator = tracker.value().calibration_estimator();
   auto c = tracker.value().calibrate();
   if (!c) return fail("calibrate", Error{o.log + ": " + c.error().message});

@@ -34,12 +34,14 @@ int run_features(const FeaturesOptions& o) {
   for (std::size_t k = 0; k < kFeatureCount; ++k)
     fmt::format_to(std::back_inserter(buf), "{}{}", k ? "," : "", names[k]);
   buf.push_back('\n');
-  const OfflineSummary run =
+  const auto replayed =
       replay_offline(tracker.value(), *source.value(), [&](const TrackerTick& tick) {
         for (std::size_t k = 0; k < kFeatureCount; ++k)  // shortest exact float text
           fmt::format_to(std::back_inserter(buf), "{}{}", k ? "," : "", tick.features[k]);
         buf.push_back('\n');
       });
+  if (!replayed) return fail("features", replayed.error());
+  const OfflineSummary& run = replayed.value();
   if (run.ticks == 0)
     return fail("features",
                 Error{o.log + ": no tick is covered by all three devices (head, "

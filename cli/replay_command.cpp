@@ -29,7 +29,8 @@ Result<Calibration> calibrate_on_log(const std::string& log, double rate_hz) {
   options.rate_hz = rate_hz;
   auto tracker = BodyTracker::create(nullptr, options);
   if (!tracker) return tracker.error();
-  replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {});
+  if (auto r = replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {}); !r)
+    return r.error();
   auto c = tracker.value().calibrate();
   if (!c) return Error{log + ": " + c.error().message};
   return c;
@@ -72,13 +73,14 @@ int run_replay(const ReplayOptions& o) {
   out.skeleton = options.skeleton;
   out.frame_rate = rate;
   std::size_t invalid = 0;
-  replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
+  const auto replayed = replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
     invalid += !tick.body.valid;
     MotionFrame f;
     f.root_position = tick.body.world[0].position;
     f.local_rotations = tick.body.local_rotations;
     out.frames.push_back(f);
   });
+  if (!replayed) return fail("replay", replayed.error());
   if (out.frames.empty()) return fail("replay", Error{"no tick is covered by all three devices"});
   const Status st = write_bvh_file(o.out_bvh, out, unit.value());
   if (!st) return fail("replay", st.error());

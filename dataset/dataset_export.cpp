@@ -104,11 +104,11 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
       if (!tracker) return tracker.error();
       const auto clip = static_cast<std::int32_t>(clip_start.size());
       const std::size_t clip_first = frame_clip.size();
-      replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
+      const auto replayed = replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
         const AlignedFrame& f = tick.devices;
-        // Simulated timestamps are motion time (plus jitter and any clock offset).
-        const MotionFrame truth = sample_motion(m, ns_to_seconds(f.t_ns));
-        const JointPoses truth_world = forward_kinematics(m.skeleton, truth);
+        const MotionPose truth_pose = motion_pose_at(m, f.t_ns);
+        const MotionFrame& truth = truth_pose.frame;
+        const JointPoses& truth_world = truth_pose.world;
         features.insert(features.end(), tick.features.begin(), tick.features.end());
         for (std::size_t j = 0; j < kJointCount; ++j) {
           const Rot6d r = rot6d_from_quat(truth.local_rotations[j]);
@@ -121,6 +121,7 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
         frame_clip.push_back(clip);
         valid.push_back(f.valid() ? 1 : 0);
       });
+      if (!replayed) return replayed.error();
       const std::size_t clip_frames = frame_clip.size() - clip_first;
       if (clip_frames == 0) continue;
       clip_start.push_back(static_cast<std::int32_t>(clip_first));
@@ -149,17 +150,20 @@ Result<DatasetSummary> export_dataset(const std::vector<std::string>& bvh_files,
 
   const auto n = static_cast<std::int64_t>(frame_clip.size());
   const auto c = static_cast<std::int64_t>(clip_start.size());
+  const auto features_per_tick = static_cast<std::int64_t>(kFeatureCount);
+  const auto joints_per_tick = static_cast<std::int64_t>(kJointCount);
+  const auto rot6d_values = static_cast<std::int64_t>(kRot6dValues);
   SafetensorsWriter w;
-  w.add("features", {n, 54}, features);
-  w.add("rot6d", {n, 22, 6}, rot6d);
-  w.add("joints", {n, 22, 3}, joints);
+  w.add("features", {n, features_per_tick}, features);
+  w.add("rot6d", {n, joints_per_tick, rot6d_values}, rot6d);
+  w.add("joints", {n, joints_per_tick, 3}, joints);
   w.add("head_device", {n, 3}, head);
   w.add("frame_clip", {n}, frame_clip);
   w.add("valid", {n}, valid);
   w.add("clip_start", {c}, clip_start);
   w.add("clip_length", {c}, clip_length);
   w.add("clip_split", {c}, clip_split);
-  w.add("clip_skeleton", {c, 22, 3}, skeletons);
+  w.add("clip_skeleton", {c, joints_per_tick, 3}, skeletons);
   w.set_metadata("format", "sparsebody-dataset");
   w.set_metadata("format_version", "1");
   w.set_metadata("feature_version", std::to_string(kFeatureVersion));

@@ -1,7 +1,8 @@
 // What every device source does, and nothing more (after Monado's xrt_device): the tracker's
 // callers, the replays and the tests see a source only through this small table. Each
 // source is a library of its own under drivers/, and its creation function
-// (drivers/<source>/<source>_source.hpp) is its only public surface.
+// (drivers/<source>/<source>_source.hpp) is the only way to make one; a source folder may
+// also publish what it is built on (the simulator's model, the log's file format).
 //
 // A source hands over timestamped pose samples tagged with their role (head, left_hand,
 // right_hand), in the world frame of product.md. Live sources read on a thread of their
@@ -45,6 +46,9 @@ class DeviceSource {
   virtual std::size_t read(TimeNs now, std::span<DeviceSample> out) = 0;
   // True once a finite source (a replay) has handed over its last sample.
   virtual bool finished() const = 0;
+  // True for a recording played once as fast as possible: read() hands over everything,
+  // whatever `now`, and then finishes (what an offline replay needs).
+  virtual bool replays_to_end() const { return false; }
   virtual SourceHealth health() const = 0;
 };
 

@@ -40,15 +40,21 @@ class RecordedSource final : public DeviceSource {
       DeviceSample s = samples_[next_];
       s.t_ns += shift_;
       if (real_time) {
-        const double since = static_cast<double>(s.t_ns - first_) / playback_.speed;
-        s.t_ns = start_ + static_cast<TimeNs>(std::llround(since));
-        if (s.t_ns > now) break;
+        // In double, so that no `now` (kEndOfTime included) can overflow the mapping.
+        const double at =
+            static_cast<double>(start_) + static_cast<double>(s.t_ns - first_) / playback_.speed;
+        if (at > static_cast<double>(now)) break;
+        s.t_ns = static_cast<TimeNs>(std::llround(at));
       }
       ++next_;
       count(s);
       out[n++] = s;
     }
     return n;
+  }
+
+  bool replays_to_end() const override {
+    return playback_.pace == Playback::Pace::as_fast_as_possible && !playback_.loop;
   }
 
   bool finished() const override {

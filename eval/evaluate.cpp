@@ -69,14 +69,13 @@ Result<EvalResult> evaluate(const std::shared_ptr<const BodyModel>& model,
     if (!tracker) return tracker.error();
     auto source = create_simulated_source(take.truth, take.devices, Playback{}, take.name);
     bool first = true;
-    replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
+    const auto replayed = replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
       if (first) scores.begin_clip(take.motion);
       first = false;
-      // Simulated timestamps are motion time (plus jitter and any clock offset).
-      const MotionFrame truth = sample_motion(take.truth, ns_to_seconds(tick.devices.t_ns));
-      scores.add(tick.body, truth.local_rotations,
-                 forward_kinematics(take.truth.skeleton, truth), take.truth.skeleton);
+      const MotionPose truth = motion_pose_at(take.truth, tick.devices.t_ns);
+      scores.add(tick.body, truth.frame.local_rotations, truth.world, take.truth.skeleton);
     });
+    if (!replayed) return replayed.error();
     if (first) r.skipped.push_back(take.name + ": too short to give a single tick");
   }
   scores.into(r);

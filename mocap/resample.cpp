@@ -7,6 +7,13 @@
 
 namespace sparsebody {
 
+MotionPose motion_pose_at(const Motion& motion, TimeNs t_ns) {
+  MotionPose p;
+  p.frame = sample_motion(motion, ns_to_seconds(t_ns));
+  forward_kinematics(motion.skeleton, p.frame, p.world);
+  return p;
+}
+
 MotionFrame sample_motion(const Motion& motion, double t_seconds) {
   const std::size_t n = motion.frames.size();
   if (n == 0) return {};

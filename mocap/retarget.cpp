@@ -58,7 +58,7 @@ std::string describe_unmapped(const BvhDocument& doc, const SchemeMatch& best) {
   }
   msg += "; closest naming scheme: " + std::string(best.scheme->name) + "; source joints:";
   for (const auto& j : doc.joints) msg += " " + j.name;
-  msg += ". Rename the joints or add a naming scheme in sim/naming_schemes.cpp";
+  msg += ". Rename the joints or add a naming scheme in mocap/naming_schemes.cpp";
   return msg;
 }
 

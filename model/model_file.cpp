@@ -108,6 +108,10 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
     *f.value = static_cast<int>(v);
   }
   if (a.d_model % a.heads != 0) return bad("architecture", "d_model must be a multiple of heads");
+  // The per-head products are not tiled (model/layers.cpp): a head of at most 512 values
+  // over at most 61 tokens keeps Eigen's packing blocks on the stack.
+  if (a.d_model / a.heads > 512 || a.ap_d_model / a.ap_heads > 512)
+    return bad("architecture", "a head of more than 512 values is not supported");
   if (a.ap_d_model % a.ap_heads != 0)
     return bad("architecture", "ap_d_model must be a multiple of ap_heads");
   const auto window = static_cast<int>(kWindowTicks);

@@ -44,12 +44,16 @@ PushResult BodyTracker::push(const DeviceSample& sample) noexcept {
 std::size_t BodyTracker::push_from(DeviceSource& source, TimeNs now) noexcept {
   std::array<DeviceSample, 64> batch;
   std::size_t total = 0;
-  for (;;) {
+  // At most one ring's worth per call: a source that always has more (a looping replay
+  // read as fast as possible) must not hold the caller, nor overflow the aligner's rings
+  // before the caller polls.
+  while (total + batch.size() <= Aligner::kRingCapacity) {
     const std::size_t n = source.read(now, batch);
     for (std::size_t i = 0; i < n; ++i) aligner_.push(batch[i]);
     total += n;
-    if (n < batch.size()) return total;
+    if (n < batch.size()) break;
   }
+  return total;
 }
 
 bool BodyTracker::poll(TimeNs now, TrackerTick& out) noexcept {

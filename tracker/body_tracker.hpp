@@ -51,7 +51,8 @@ class BodyTracker {
                                     const TrackerOptions& options = {});
 
   PushResult push(const DeviceSample& sample) noexcept;
-  // Every sample `source` has due at `now`, pushed in order; returns how many.
+  // The samples `source` has due at `now`, pushed in order, at most Aligner::kRingCapacity
+  // per call (poll between calls); returns how many. For live and real-time sources.
   std::size_t push_from(DeviceSource& source, TimeNs now) noexcept;
   bool poll(TimeNs now, TrackerTick& out) noexcept;
   // Forget every sample and the body's history; the next tick starts a new stream.

@@ -17,7 +17,13 @@ bool covered(const BodyTracker& tracker, TimeNs t) {
 
 }  // namespace
 
-OfflineSummary replay_offline(BodyTracker& tracker, DeviceSource& source, const TickSink& on_tick) {
+Result<OfflineSummary> replay_offline(BodyTracker& tracker, DeviceSource& source,
+                                      const TickSink& on_tick) {
+  if (tracker.align_config().policy != LatePolicy::wait)
+    return Error{"the offline rule needs a tracker with the wait policy"};
+  if (!source.replays_to_end())
+    return Error{source.info().name + ": a looping or real-time source cannot be replayed "
+                                      "offline; play it as fast as possible, once"};
   OfflineSummary summary;
   std::deque<TrackerTick> held;  // ticks not (yet) covered by every device
   const auto release_covered = [&] {

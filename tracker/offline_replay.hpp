@@ -21,6 +21,9 @@ struct OfflineSummary {
 
 using TickSink = std::function<void(const TrackerTick&)>;
 
-OfflineSummary replay_offline(BodyTracker& tracker, DeviceSource& source, const TickSink& on_tick);
+// An Error, before anything runs, for a tracker whose policy is not `wait` or a source that
+// does not replay to its end as fast as possible (DeviceSource::replays_to_end).
+Result<OfflineSummary> replay_offline(BodyTracker& tracker, DeviceSource& source,
+                                      const TickSink& on_tick);
 
 }  // namespace sparsebody

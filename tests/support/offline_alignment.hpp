@@ -28,7 +28,7 @@ inline OfflineAlignment align_offline(const std::vector<DeviceSample>& samples,
   out.stats = replay_offline(tracker.value(), *source, [&](const TrackerTick& t) {
                 out.frames.push_back(t.devices);
                 out.features.push_back(t.features);
-              }).stats;
+              }).value().stats;
   return out;
 }
 

@@ -26,7 +26,7 @@ std::vector<DeviceSample> demo_samples(double seconds, std::uint64_t seed = 1) {
 std::vector<TrackerTick> replay(BodyTracker& tracker, const std::vector<DeviceSample>& samples) {
   auto source = create_recorded_source({}, samples, Playback{});
   std::vector<TrackerTick> ticks;
-  replay_offline(tracker, *source, [&](const TrackerTick& t) { ticks.push_back(t); });
+  EXPECT_TRUE(replay_offline(tracker, *source, [&](const TrackerTick& t) { ticks.push_back(t); }));
   return ticks;
 }
 
@@ -49,7 +49,6 @@ TEST(BodyTracker, OneModelServesSeveralStreamsIndependently) {
   auto sb = create_recorded_source({}, other, Playback{});
   std::vector<TrackerTick> got;
   std::vector<TrackerTick> ignored;
-  OfflineSummary first, second;
   // replay_offline runs one source to its end, so interleave by hand, tick by tick.
   TrackerTick t;
   DeviceSample s;
@@ -105,6 +104,41 @@ TEST(BodyTracker, OfflineReplayDropsTicksBeyondADevicesLastSample) {
   EXPECT_GT(ticks.back().devices.t_ns, right_last - period_ns(kModelRateHz));
   // The tracker itself did produce the later ticks (the right hand was declared lost).
   EXPECT_GT(tracker.value().stats().ticks, ticks.size());
+}
+
+TEST(BodyTracker, AResetGivesWhatAFreshTrackerGives) {
+  const auto model = parity_model("sparsebody");
+  const auto take = demo_samples(2.0);
+  auto fresh = BodyTracker::create(model);
+  const auto expected = replay(fresh.value(), take);
+  auto used = BodyTracker::create(model);
+  replay(used.value(), demo_samples(3.0, 7));
+  used.value().reset();
+  expect_same_bodies(replay(used.value(), take), expected);
+}
+
+TEST(BodyTracker, OfflineReplayRefusesWhatWouldBreakItsRule) {
+  TrackerOptions live;
+  live.align.policy = LatePolicy::extrapolate;
+  auto extrapolating = BodyTracker::create(nullptr, live);
+  auto once = create_recorded_source({}, demo_samples(1.0), Playback{});
+  EXPECT_FALSE(replay_offline(extrapolating.value(), *once, [](const TrackerTick&) {}).ok());
+  auto tracker = BodyTracker::create(nullptr);
+  for (const Playback p : {Playback{Playback::Pace::as_fast_as_possible, 1.0, true},
+                           Playback{Playback::Pace::real_time, 1.0, false}}) {
+    auto source = create_recorded_source({}, demo_samples(1.0), p);
+    const auto r = replay_offline(tracker.value(), *source, [](const TrackerTick&) {});
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("offline"), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(BodyTracker, PushFromHandsOverAtMostOneRingPerCall) {
+  auto tracker = BodyTracker::create(nullptr);
+  auto endless = create_recorded_source({}, demo_samples(1.0),
+                                        Playback{Playback::Pace::as_fast_as_possible, 1.0, true});
+  EXPECT_LE(tracker.value().push_from(*endless, kEndOfTime), Aligner::kRingCapacity);
+  EXPECT_EQ(tracker.value().stats().device[0].overflow_dropped, 0u);
 }
 
 TEST(BodyTracker, RunsAtItsModelsRateAndRefusesAnother) {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "../support/malloc_counter.hpp"
-#include "drivers/simulated/device_simulator.hpp"
+#include "drivers/simulated/simulated_source.hpp"
 #include "mocap/demo_motion.hpp"
 #include "tracker/body_tracker.hpp"
 
@@ -60,7 +60,7 @@ std::size_t run(BodyTracker& tracker, const std::vector<DeviceSample>& samples, 
 }
 
 void expect_no_allocation(const std::shared_ptr<const BodyModel>& model, const std::string& name,
-                          const std::vector<DeviceSample>& samples) {
+                          const Motion& motion, const std::vector<DeviceSample>& samples) {
   for (LatePolicy policy : {LatePolicy::wait, LatePolicy::extrapolate})
     for (int cadence : {0, 1}) {
       TrackerOptions o;
@@ -70,11 +70,20 @@ void expect_no_allocation(const std::shared_ptr<const BodyModel>& model, const s
       ASSERT_TRUE(tracker.ok()) << tracker.error().message;
       const std::vector<DeviceSample> warm(samples.begin(), samples.begin() + 200);
       run(tracker.value(), warm, 0);
+      auto source = create_simulated_source(motion, default_simulator_settings(),
+                                            Playback{Playback::Pace::real_time, 1.0, false});
       const long before = testing::allocations();
       std::size_t ticks = run(tracker.value(), samples, 1'000'000'000);
-      tracker.value().reset();                                       // a new stream
-      ticks += run(tracker.value(), samples, 30'000'000'000);       // ... and a clock jump
-      ticks += run(tracker.value(), samples, 60'000'000'000);
+      tracker.value().reset();  // a new stream
+      ticks += run(tracker.value(), samples, 30'000'000'000);
+      ticks += run(tracker.value(), samples, 60'000'000'000);  // a clock jump: another
+      // A source handing samples over in real time, through push_from.
+      TrackerTick tick;
+      for (TimeNs now = 100'000'000'000; !source->finished(); now += 5'000'000) {
+        tracker.value().push_from(*source, now);
+        while (tracker.value().poll(now, tick)) ++ticks;
+      }
+
       EXPECT_EQ(testing::allocations() - before, 0)
           << name << ", policy " << static_cast<int>(policy) << ", cadence " << cadence;
       EXPECT_GT(ticks, 200u) << name;
@@ -83,16 +92,17 @@ void expect_no_allocation(const std::shared_ptr<const BodyModel>& model, const s
 }
 
 TEST(TrackerRealTime, NoHeapAllocationPerTickForEveryWeightFile) {
-  const auto samples = simulate_devices(make_demo_motion(4.0, 60.0), default_simulator_settings());
+  const Motion motion = make_demo_motion(4.0, 60.0);
+  const auto samples = simulate_devices(motion, default_simulator_settings());
   const auto files = weight_files();
   ASSERT_GE(files.size(), 6u);  // three shipped models, three parity fixtures
   for (const std::string& file : files) {
     auto model = BodyModel::load(file);
     ASSERT_TRUE(model.ok()) << model.error().message;
-    expect_no_allocation(model.value(), file, samples);
+    expect_no_allocation(model.value(), file, motion, samples);
   }
-  expect_no_allocation(BodyModel::ik_baseline(), "ik", samples);
-  expect_no_allocation(nullptr, "features only", samples);
+  expect_no_allocation(BodyModel::ik_baseline(), "ik", motion, samples);
+  expect_no_allocation(nullptr, "features only", motion, samples);
 }
 
 }  // namespace

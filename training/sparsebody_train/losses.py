@@ -1,12 +1,13 @@
 """Losses of the seed paper (R6D, MPJPE, MPJVE; per-frame velocities) and AvatarPoser's."""
 import torch
 
+from .conventions import POSE, ROT6D
 from .geometry import JOINTS, forward_kinematics, rot6d_to_matrix
 
 
 def fk_from_6d(pose6d, skeleton):
     """pose6d [B, T, 132], skeleton [B, 22, 3] -> joints [B, T, 22, 3] (pelvis at origin)."""
-    r = rot6d_to_matrix(pose6d.reshape(*pose6d.shape[:-1], JOINTS, 6))
+    r = rot6d_to_matrix(pose6d.reshape(*pose6d.shape[:-1], JOINTS, ROT6D))
     joints, _ = forward_kinematics(r, skeleton[:, None])
     return joints
 
@@ -20,7 +21,7 @@ def sequence_losses(pred6d, true6d, skeleton, velocity_weight=1.0, scored=None):
     wv = w[:, 1:] * w[:, :-1]
     pj = fk_from_6d(pred6d, skeleton)
     tj = fk_from_6d(true6d, skeleton)
-    d6 = (pred6d - true6d).reshape(*pred6d.shape[:-1], JOINTS, 6).norm(dim=-1).mean(dim=-1)
+    d6 = (pred6d - true6d).reshape(*pred6d.shape[:-1], JOINTS, ROT6D).norm(dim=-1).mean(dim=-1)
     rot = (d6 * w).sum() / w.sum()
     mpjpe = ((pj - tj).norm(dim=-1).mean(dim=-1) * w).sum() / w.sum()
     dv = ((pj[:, 1:] - pj[:, :-1]) - (tj[:, 1:] - tj[:, :-1])).norm(dim=-1).mean(dim=-1)
@@ -36,8 +37,8 @@ def motion_losses(pred, true, skeleton, tick_weight=None):
     rc = (((pred - true) ** 2).mean(dim=-1) * w).mean()
     dv = (((pred[:, 1:] - pred[:, :-1]) - (true[:, 1:] - true[:, :-1])) ** 2).mean(dim=-1)
     vel = (dv * w[1:]).mean() / w[1:].mean()
-    pj = fk_from_6d(pred[..., :132], skeleton)
-    tj = fk_from_6d(true[..., :132], skeleton)
+    pj = fk_from_6d(pred[..., :POSE], skeleton)
+    tj = fk_from_6d(true[..., :POSE], skeleton)
     xyz = ((pj - tj).norm(dim=-1).mean(dim=-1) * w).mean()
     total = rc + 10.0 * vel + xyz
     return total, {"rc": rc.item(), "vel": vel.item(), "mpjpe_m": xyz.item()}

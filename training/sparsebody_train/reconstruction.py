@@ -15,6 +15,7 @@ import os
 
 import torch
 
+from .conventions import POSE
 from .data import Dataset, to_tensor, validation_sampler
 from .losses import fk_from_6d
 from .models import MotionPrior, SparseEncoder
@@ -25,12 +26,12 @@ def reconstruction(data, prior, encoder, idx, clips):
     skeleton = to_tensor(data.clip_skeleton[clips])
     with torch.no_grad():
         motion = to_tensor(data.motion(idx))
-        truth = fk_from_6d(motion[..., :132], skeleton)
+        truth = fk_from_6d(motion[..., :POSE], skeleton)
         z_true = prior.encoder(motion)
         z_sparse = encoder(to_tensor(data.features[idx]))
         out = {}
         for name, z in (("prior", z_true), ("sparse", z_sparse)):
-            joints = fk_from_6d(prior.decode(z)[..., :132], skeleton)
+            joints = fk_from_6d(prior.decode(z)[..., :POSE], skeleton)
             per_tick = 100 * (joints - truth).norm(dim=-1).mean(dim=-1).mean(dim=0)
             out[f"{name}_window_mpjpe_cm"] = per_tick.mean().item()
             out[f"{name}_last_tick_mpjpe_cm"] = per_tick[-1].item()
@@ -45,13 +46,13 @@ def fitted_last_tick(data, prior, idx, clips, steps):
     motion = to_tensor(data.motion(idx))
     prior.requires_grad_(False)
     with torch.no_grad():
-        truth = fk_from_6d(motion[:, -1:, :132], skeleton)
+        truth = fk_from_6d(motion[:, -1:, :POSE], skeleton)
         z = prior.encoder(motion)
     z.requires_grad_(True)
     opt = torch.optim.Adam([z], lr=0.02)
 
     def error():
-        joints = fk_from_6d(prior.decode(z)[:, -1:, :132], skeleton)
+        joints = fk_from_6d(prior.decode(z)[:, -1:, :POSE], skeleton)
         return 100 * (joints - truth).norm(dim=-1).mean()
     for _ in range(steps):
         loss = error()

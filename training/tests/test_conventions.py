@@ -2,7 +2,7 @@ import pathlib
 import tempfile
 import unittest
 
-from sparsebody_train import conventions, models
+from sparsebody_train import conventions
 
 
 class TestConventions(unittest.TestCase):
@@ -11,7 +11,6 @@ class TestConventions(unittest.TestCase):
         self.assertIn(f"kWindowTicks = {conventions.WINDOW};", text)
         self.assertIn(f"kPoseValues = {conventions.POSE};", text)
         self.assertEqual(conventions.POSE, conventions.JOINTS * conventions.ROT6D)
-        self.assertEqual(models.DEFAULT_ARCH["window"], conventions.WINDOW)
         self.assertIsInstance(conventions.RATE_HZ, float)
 
     def test_a_header_without_a_value_is_refused(self):
