@@ -16,18 +16,13 @@ struct CalibrateOptions {
 int run_calibrate(const CalibrateOptions& o) {
   auto source = create_device_log_source(o.log, Playback{});
   if (!source) return fail("calibrate", source.error());
-  auto tracker = BodyTracker::create(nullptr);
-  if (!tracker) return fail("calibrate", tracker.error());
-  if (auto r = replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {}); !r)
-    return fail("calibrate", r.error());
-  const CalibrationEstimator& estimator = tracker.value().calibration_estimator();
-  auto c = tracker.value().calibrate();
+  auto c = calibrate_offline(*source.value(), kModelRateHz);
   if (!c) return fail("calibrate", Error{o.log + ": " + c.error().message});
   const Status st = save_calibration(o.out, c.value());
   if (!st) return fail("calibrate", st.error());
   std::cout << "sparsebody calibrate: standing headset height " << c.value().headset_height_m
             << " m, controller span " << c.value().controller_span_m << " m ("
-            << (c.value().span_measured ? std::to_string(estimator.tpose_frames()) + " T-pose ticks"
+            << (c.value().span_measured ? std::to_string(c.value().tpose_ticks) + " T-pose ticks"
                                         : std::string("no T-pose seen: derived from height"))
             << ") -> " << o.out << "\n";
   return 0;

@@ -25,13 +25,7 @@ struct ReplayOptions {
 Result<Calibration> calibrate_on_log(const std::string& log, double rate_hz) {
   auto source = create_device_log_source(log, Playback{});
   if (!source) return source.error();
-  TrackerOptions options;
-  options.rate_hz = rate_hz;
-  auto tracker = BodyTracker::create(nullptr, options);
-  if (!tracker) return tracker.error();
-  if (auto r = replay_offline(tracker.value(), *source.value(), [](const TrackerTick&) {}); !r)
-    return r.error();
-  auto c = tracker.value().calibrate();
+  auto c = calibrate_offline(*source.value(), rate_hz);
   if (!c) return Error{log + ": " + c.error().message};
   return c;
 }

@@ -93,6 +93,7 @@ Result<Calibration> CalibrationEstimator::result() const {
                  " m is outside " + std::to_string(kMinHeadset) + "-" +
                  std::to_string(kMaxHeadset) + " m: is the floor at y = 0 in the device log?"};
   c.span_measured = span_count_ >= 10;
+  c.tpose_ticks = span_count_;
   c.skeleton = skeleton_for(c.headset_height_m, 0.0);
   if (c.span_measured) {
     c.controller_span_m = percentile(span_, span_count_, 0.95);

@@ -20,6 +20,7 @@ struct Calibration {
   double headset_height_m = 0.0;   // standing headset height above the floor (y = 0)
   double controller_span_m = 0.0;  // controller-to-controller distance in a T-pose
   bool span_measured = false;      // false: no T-pose seen, span derived from height
+  std::uint64_t tpose_ticks = 0;   // ticks that counted as a T-pose
   Skeleton skeleton;
 };
 

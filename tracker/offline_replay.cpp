@@ -54,4 +54,14 @@ Result<OfflineSummary> replay_offline(BodyTracker& tracker, DeviceSource& source
   return summary;
 }
 
+Result<Calibration> calibrate_offline(DeviceSource& source, double rate_hz) {
+  TrackerOptions options;
+  options.rate_hz = rate_hz;
+  auto tracker = BodyTracker::create(nullptr, options);
+  if (!tracker) return tracker.error();
+  if (auto r = replay_offline(tracker.value(), source, [](const TrackerTick&) {}); !r)
+    return r.error();
+  return tracker.value().calibrate();
+}
+
 }  // namespace sparsebody

@@ -26,4 +26,8 @@ using TickSink = std::function<void(const TrackerTick&)>;
 Result<OfflineSummary> replay_offline(BodyTracker& tracker, DeviceSource& source,
                                       const TickSink& on_tick);
 
+// A finite source replayed through a tracker without a model at `rate_hz`, then calibrated
+// on its ticks (what `calibrate` and `replay --log` measure the user from).
+Result<Calibration> calibrate_offline(DeviceSource& source, double rate_hz);
+
 }  // namespace sparsebody
