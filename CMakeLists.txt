@@ -41,7 +41,8 @@ function(sparsebody_library name)
 endfunction()
 
 # Data flow, left to right: core <- drivers (device sources); core <- mocap; core <-
-# pipeline <- model <- tracker (the streaming seam, which reads sources) <- cli. dataset
+# pipeline <- model <- tracker (the streaming seam, which reads sources) <- publish
+# (outputs) <- daemon (sparsebodyd's config and wiring) <- cli. dataset
 # (training export) and eval run the tracker over simulated devices for mocap takes.
 add_subdirectory(core)
 add_subdirectory(mocap)
@@ -49,6 +50,8 @@ add_subdirectory(drivers)
 add_subdirectory(pipeline)
 add_subdirectory(model)
 add_subdirectory(tracker)
+add_subdirectory(publish)
+add_subdirectory(daemon)
 add_subdirectory(dataset)
 add_subdirectory(eval)
 add_subdirectory(cli)

@@ -15,3 +15,8 @@ target_include_directories(model_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(model_bench PRIVATE sparsebody_model benchmark::benchmark_main
   sparsebody_warnings)
 target_compile_definitions(model_bench PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The daemon's targets: sample in to datagram out through loopback, replay speed, memory.
+add_executable(daemon_bench daemon_bench.cpp)
+target_include_directories(daemon_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(daemon_bench PRIVATE sparsebody_daemon sparsebody_warnings)

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
-#include "cli/model_path.hpp"
+#include "model/model_catalog.hpp"
 #include "core/time.hpp"
 #include "drivers/simulated/simulated_source.hpp"
 #include "mocap/demo_motion.hpp"

@@ -25,6 +25,7 @@ void register_model_info(CLI::App& app, ExitStatus& status);
 void register_eval(CLI::App& app, ExitStatus& status);
 void register_bench(CLI::App& app, ExitStatus& status);
 void register_replay(CLI::App& app, ExitStatus& status);
+void register_status(CLI::App& app, ExitStatus& status);
 
 // Prints "sparsebody <command>: error: <message>" to stderr and returns 1.
 int fail(std::string_view command, const Error& error);

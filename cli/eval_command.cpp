@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.hpp"
-#include "cli/model_path.hpp"
+#include "model/model_catalog.hpp"
 #include "dataset/dataset_export.hpp"
 #include "eval/evaluate.hpp"
 

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   sparsebody::cli::register_eval(app, status);
   sparsebody::cli::register_bench(app, status);
   sparsebody::cli::register_replay(app, status);
+  sparsebody::cli::register_status(app, status);
   CLI11_PARSE(app, argc, argv);
   return status.code;
 }

@@ -3,11 +3,13 @@
 
 #include "cli/command.hpp"
 #include "model/body_stream.hpp"
+#include "model/model_catalog.hpp"
 
 namespace sparsebody::cli {
 namespace {
 
-int run_model_info(const std::string& path) {
+int run_model_info(const std::string& name_or_path) {
+  const std::string path = model_path(name_or_path);
   auto model = BodyModel::load(path);
   if (!model) return fail("model-info", model.error());
   const ModelInfo& f = model.value()->info();
@@ -29,7 +31,7 @@ void register_model_info(CLI::App& app, ExitStatus& status) {
   auto path = std::make_shared<std::string>();
   CLI::App* cmd =
       app.add_subcommand("model-info", "Load a weight file, check it, and run one tick");
-  cmd->add_option("--model", *path, "Weight file (safetensors)")->required();
+  cmd->add_option("--model", *path, "A shipped model's name (sparsebody, lstm, avatarposer) or a weight file")->required();
   cmd->callback([path, &status] { status.code = run_model_info(*path); });
 }
 

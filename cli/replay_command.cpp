@@ -1,11 +1,14 @@
+#include <chrono>
+#include <csignal>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "cli/command.hpp"
-#include "cli/model_path.hpp"
+#include "daemon/session.hpp"
 #include "drivers/device_log/device_log_source.hpp"
 #include "drivers/simulated/simulated_source.hpp"
-#include "mocap/bvh_writer.hpp"
+#include "model/model_catalog.hpp"
 #include "tracker/offline_replay.hpp"
 
 namespace sparsebody::cli {
@@ -19,7 +22,39 @@ struct ReplayOptions {
   std::string out_units = "cm";
   std::uint64_t seed = 1;
   BvhInputOptions input;
+  bool realtime = false;
+  std::vector<std::string> publish;  // vmc | vrchat | osc, each optionally =HOST:PORT
 };
+
+// "vmc", "osc=192.168.1.20:9100", "vrchat=:9002" (the kind's default host or port where
+// left out). A BVH is --out-bvh.
+Result<PublisherConfig> parse_publish_option(const std::string& text) {
+  const auto eq = text.find('=');
+  const auto kind = publisher_kind_from_string(text.substr(0, eq));
+  if (!kind || *kind == PublisherConfig::Kind::bvh)
+    return Error{"--publish " + text + ": give vmc, vrchat or osc, optionally =HOST:PORT (a BVH "
+                 "is --out-bvh)"};
+  PublisherConfig p;
+  p.kind = *kind;
+  p.port = default_port(p.kind);
+  if (eq != std::string::npos) {
+    const std::string target = text.substr(eq + 1);
+    const auto colon = target.rfind(':');
+    if (const std::string host = target.substr(0, colon); !host.empty()) p.host = host;
+    if (colon != std::string::npos) {
+      const std::string port = target.substr(colon + 1);
+      char* end = nullptr;
+      const long v = std::strtol(port.c_str(), &end, 10);
+      if (port.empty() || *end != '\0' || v < 1 || v > 65535)
+        return Error{"--publish " + text + ": the port must be 1 to 65535"};
+      p.port = static_cast<std::uint16_t>(v);
+    }
+  }
+  return p;
+}
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
 // The skeleton a log's body is drawn with: calibrated on the whole log first.
 Result<Calibration> calibrate_on_log(const std::string& log, double rate_hz) {
@@ -30,16 +65,37 @@ Result<Calibration> calibrate_on_log(const std::string& log, double rate_hz) {
   return c;
 }
 
+// The daemon's wiring (daemon/session.hpp): the publishers, a BVH recorder for --out-bvh,
+// real time or as fast as possible, until the input ends or Ctrl-C.
 int run_replay(const ReplayOptions& o) {
   if (o.bvh.empty() == o.log.empty()) return fail("replay", Error{"give exactly one of --bvh or --log"});
+  DaemonConfig config;
+  config.file = "sparsebody replay";
+  config.model = o.model;
+  for (const std::string& text : o.publish) {
+    auto p = parse_publish_option(text);
+    if (!p) return fail("replay", p.error());
+    config.publishers.push_back(p.value());
+  }
+  if (o.out_bvh.empty() && config.publishers.empty())
+    return fail("replay", Error{"give --out-bvh, or --publish to send the body out"});
   const auto unit = parse_unit_option("--out-units", o.out_units);
   if (!unit) return fail("replay", unit.error());
-  auto model = load_model(o.model);
-  if (!model) return fail("replay", model.error());
-  const double rate = model.value()->info().rate_hz;
+  if (!o.out_bvh.empty()) {
+    PublisherConfig bvh;
+    bvh.kind = PublisherConfig::Kind::bvh;
+    bvh.path = o.out_bvh;
+    bvh.overwrite = true;
+    bvh.unit = unit.value();
+    config.publishers.push_back(bvh);
+  }
+  // A receiver cannot take a recording's datagrams in a fraction of a second.
+  const bool realtime = o.realtime || !o.publish.empty();
+  const Playback playback{realtime ? Playback::Pace::real_time : Playback::Pace::as_fast_as_possible,
+                          1.0, false};
 
   std::unique_ptr<DeviceSource> source;
-  TrackerOptions options;
+  Skeleton skeleton;
   std::string skeleton_from;
   if (!o.bvh.empty()) {
     auto load = o.input.to_load_options();
@@ -48,40 +104,54 @@ int run_replay(const ReplayOptions& o) {
     if (!motion) return fail("replay", motion.error());
     SimulatorSettings sim = default_simulator_settings();
     sim.seed = o.seed;
-    source = create_simulated_source(motion.value().motion, sim, Playback{}, o.bvh);
-    options.skeleton = motion.value().motion.skeleton;  // the subject's proportions
+    source = create_simulated_source(motion.value().motion, sim, playback, o.bvh);
+    skeleton = motion.value().motion.skeleton;  // the subject's proportions
     skeleton_from = "the source skeleton";
   } else {
-    auto log = create_device_log_source(o.log, Playback{});
+    auto log = create_device_log_source(o.log, playback);
     if (!log) return fail("replay", log.error());
     source = std::move(log.value());
-    auto c = calibrate_on_log(o.log, rate);
+    auto c = calibrate_on_log(o.log, kModelRateHz);
     if (!c) return fail("replay", c.error());
-    options.skeleton = c.value().skeleton;
+    skeleton = c.value().skeleton;
     skeleton_from = "calibration from the log";
   }
-  auto tracker = BodyTracker::create(model.value(), options);
-  if (!tracker) return fail("replay", tracker.error());
 
-  Motion out;
-  out.skeleton = options.skeleton;
-  out.frame_rate = rate;
-  std::size_t invalid = 0;
-  const auto replayed = replay_offline(tracker.value(), *source, [&](const TrackerTick& tick) {
-    invalid += !tick.body.valid;
-    MotionFrame f;
-    f.root_position = tick.body.world[0].position;
-    f.local_rotations = tick.body.local_rotations;
-    out.frames.push_back(f);
-  });
-  if (!replayed) return fail("replay", replayed.error());
-  if (out.frames.empty()) return fail("replay", Error{"no tick is covered by all three devices"});
-  const Status st = write_bvh_file(o.out_bvh, out, unit.value());
-  if (!st) return fail("replay", st.error());
-  std::cout << "sparsebody replay: " << (o.bvh.empty() ? o.log : o.bvh) << " -> " << o.out_bvh << ": "
-            << out.frames.size() << " frames at " << rate << " fps by " << o.model << ", skeleton from "
-            << skeleton_from << (invalid ? ", " + std::to_string(invalid) + " ticks with a lost device" : "") << "\n";
-  return 0;
+  std::vector<std::unique_ptr<DeviceSource>> sources;
+  sources.push_back(std::move(source));
+  auto session = Session::create(config, std::move(sources), skeleton);
+  if (!session) return fail("replay", session.error());
+  Session& s = *session.value();
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  const auto t0 = std::chrono::steady_clock::now();
+  s.start();
+  while (!s.finished() && !g_interrupted.load())
+    std::this_thread::sleep_for(std::chrono::milliseconds(realtime ? 20 : 1));
+  const Status stopped = s.stop();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!stopped) return fail("replay", stopped.error());
+  auto snapshot = std::make_unique<SessionSnapshot>();
+  s.snapshot(*snapshot);
+  if (snapshot->ticks == 0) return fail("replay", Error{"no tick is covered by all three devices"});
+  std::cout << "sparsebody replay: " << (o.bvh.empty() ? o.log : o.bvh) << ": " << snapshot->ticks
+            << " ticks at " << s.rate_hz() << " Hz in " << wall << " s by " << o.model
+            << ", skeleton from " << skeleton_from;
+  if (snapshot->ticks > snapshot->valid_ticks)
+    std::cout << ", " << snapshot->ticks - snapshot->valid_ticks << " ticks with a lost device";
+  if (snapshot->sample_to_send.count() > 0)
+    std::cout << "; sample to datagram p50 " << snapshot->sample_to_send.percentile_ms(0.5)
+              << " ms, p99 " << snapshot->sample_to_send.percentile_ms(0.99) << " ms";
+  std::cout << "\n";
+  for (const auto& p : s.publishers()) {
+    const PublisherStats st = p->stats();
+    std::cout << "  " << p->kind() << " " << p->target() << ": " << st.ticks << " ticks";
+    if (p->kind() != "bvh")
+      std::cout << ", " << st.send.datagrams << " datagrams, " << st.send.failures()
+                << " not delivered";
+    std::cout << "\n";
+  }
+  return g_interrupted.load() ? 130 : 0;
 }
 
 }  // namespace
@@ -89,13 +159,20 @@ int run_replay(const ReplayOptions& o) {
 void register_replay(CLI::App& app, ExitStatus& status) {
   auto o = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "replay", "Run a BVH (through simulated devices) or a device log through the model; write the body as BVH");
+      "replay", "Run a BVH (through simulated devices) or a device log through the model, as "
+                "the daemon does: write the body as BVH, and/or publish it");
   cmd->add_option("--bvh", o->bvh, "Source motion: simulated devices with default noise");
   cmd->add_option("--log", o->log, "Device log (CSV); the skeleton comes from calibrating on it");
   cmd->add_option("--model", o->model, "Model name or weight file")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Simulator seed (with --bvh)")->capture_default_str();
-  cmd->add_option("--out-bvh", o->out_bvh, "Estimated body (canonical skeleton, input's world frame)")->required();
+  cmd->add_option("--out-bvh", o->out_bvh, "Estimated body (canonical skeleton, input's world frame)");
   cmd->add_option("--out-units", o->out_units, "Length unit of the output BVH")->capture_default_str();
+  cmd->add_flag("--realtime", o->realtime,
+                "Play the input at its own pace, as devices would report it (implied by --publish)");
+  cmd->add_option("--publish", o->publish,
+                  "Send the body out as the daemon does, in real time: vmc, vrchat or osc, each "
+                  "optionally =HOST:PORT (default targets: vmc 127.0.0.1:39539, vrchat :9000, "
+                  "osc :9100); repeatable");
   o->input.add_to(*cmd);
   cmd->callback([o, &status] { status.code = run_replay(*o); });
 }

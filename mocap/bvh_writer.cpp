@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <vector>
 
 #include "core/text_file.hpp"
 
@@ -83,36 +82,45 @@ Vec3 euler_zxy(const Quat& q, const Vec3& previous) {
   return distance(a, previous) <= distance(b, previous) ? a : b;
 }
 
-std::string format_bvh(const Motion& motion, LengthUnit unit) {
-  const double k = 1.0 / metres_per_unit(unit);
+std::string format_bvh_hierarchy(const Skeleton& skeleton, LengthUnit unit) {
   fmt::memory_buffer b;
   fmt::format_to(std::back_inserter(b), "HIERARCHY\n");
-  write_joint(b, motion.skeleton, 0, 0, k);
-  fmt::format_to(std::back_inserter(b), "MOTION\nFrames: {}\nFrame Time: {:.9f}\n",
-                 motion.frames.size(), 1.0 / motion.frame_rate);
+  write_joint(b, skeleton, 0, 0, 1.0 / metres_per_unit(unit));
+  return fmt::to_string(b);
+}
+
+BvhFrameFormatter::BvhFrameFormatter(LengthUnit unit) : scale_(1.0 / metres_per_unit(unit)) {
   // Channels are written in hierarchy (depth-first) order, which differs from SMPL order.
-  std::vector<std::size_t> order;
+  std::size_t n = 0;
   const auto visit = [&](auto&& self, std::size_t j) -> void {
-    order.push_back(j);
+    order_[n++] = j;
     for (std::size_t c = 0; c < kJointCount; ++c)
       if (kJointParents[c] == static_cast<int>(j)) self(self, c);
   };
   visit(visit, 0);
-  std::array<Vec3, kJointCount> previous;
-  previous.fill(Vec3::Zero());
+  previous_.fill(Vec3::Zero());
+}
+
+void BvhFrameFormatter::append(const MotionFrame& f, std::string& out) {
   constexpr double kDeg = 180.0 / kPi;
-  for (const MotionFrame& f : motion.frames) {
-    const Vec3 p = f.root_position * k;
-    fmt::format_to(std::back_inserter(b), "{:.6f} {:.6f} {:.6f}", p.x(), p.y(), p.z());
-    for (std::size_t j : order) {
-      previous[j] = euler_zxy(f.local_rotations[j], previous[j]);
-      const Vec3& e = previous[j];
-      fmt::format_to(std::back_inserter(b), " {:.6f} {:.6f} {:.6f}", e.z() * kDeg, e.x() * kDeg,
-                     e.y() * kDeg);
-    }
-    fmt::format_to(std::back_inserter(b), "\n");
+  const Vec3 p = f.root_position * scale_;
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, "{:.6f} {:.6f} {:.6f}", p.x(), p.y(), p.z());
+  for (std::size_t j : order_) {
+    previous_[j] = euler_zxy(f.local_rotations[j], previous_[j]);
+    const Vec3& e = previous_[j];
+    fmt::format_to(it, " {:.6f} {:.6f} {:.6f}", e.z() * kDeg, e.x() * kDeg, e.y() * kDeg);
   }
-  return fmt::to_string(b);
+  out.push_back('\n');
+}
+
+std::string format_bvh(const Motion& motion, LengthUnit unit) {
+  std::string out = format_bvh_hierarchy(motion.skeleton, unit);
+  fmt::format_to(std::back_inserter(out), "MOTION\nFrames: {}\nFrame Time: {:.9f}\n",
+                 motion.frames.size(), 1.0 / motion.frame_rate);
+  BvhFrameFormatter frames(unit);
+  for (const MotionFrame& f : motion.frames) frames.append(f, out);
+  return out;
 }
 
 Status write_bvh_file(const std::string& path, const Motion& motion, LengthUnit unit) {

@@ -9,7 +9,7 @@ packages=(
   clang-format clang-tidy cppcheck valgrind
   libeigen3-dev libhidapi-dev libusb-1.0-0-dev libboost-dev
   libspdlog-dev libfmt-dev liblo-dev liblo-tools libpcap-dev
-  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libsystemd-dev
+  libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libsystemd-dev systemd
   python3-torch python3-numpy python3-matplotlib python3-tqdm libopenblas0-pthread
 )
 

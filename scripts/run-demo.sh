@@ -1,14 +1,31 @@
 #!/usr/bin/env bash
-# Sets everything up and runs the main job on the embedded defaults: the simulated-devices
-# demo on a procedural walk-and-reach (no data from ../shared needed), then its replay
-# through the pipeline and the default model, and its evaluation.
+# The main job on the embedded defaults, from a fresh machine: installs and builds, writes
+# the demo (a procedural walk-and-reach seen through simulated devices: a device recording;
+# no data from ../shared needed), scores the default model on it, then runs sparsebodyd in
+# the foreground replaying that recording in a loop in real time and publishing VMC and
+# plain OSC on localhost, until Ctrl-C.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release -j"$(nproc)"
 ./build/release/cli/sparsebody demo --out-dir build/demo
-# ... and the whole offline path on it: simulated devices, pipeline, the default model.
 ./build/release/cli/sparsebody replay --bvh build/demo/walk_and_reach.bvh \
   --out-bvh build/demo/walk_and_reach_estimated.bvh
 ./build/release/cli/sparsebody eval --data build/demo/walk_and_reach.bvh
+./build/release/daemon/sparsebodyd --check-config scripts/run-demo.toml
+cat <<'HOW'
+
+sparsebodyd is starting: the demo's devices, replayed in a loop, through the default model.
+See the body arrive:
+  VSeeFace   General settings > OSC/VMC receiver: enable, port 39539 (its VMC receiver
+             applies the body to the loaded avatar)
+  Warudo     Motion capture > add "VMC" as the body tracking source, port 39539
+  Blender    a VMC add-on (VMC4B, or the free mili-inch add-on) listening on 39539
+  a terminal oscdump 39539        (VMC bundles: /VMC/Ext/Bone/Pos "Hips" ...)
+             oscdump 9100         (plain OSC: /sparsebody/frame, /sparsebody/joint/<name>)
+             ./build/release/cli/sparsebody status
+Stop with Ctrl-C.
+
+HOW
+exec ./build/release/daemon/sparsebodyd --config scripts/run-demo.toml

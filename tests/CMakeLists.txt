@@ -1,5 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# liblo decodes what our OSC encoder writes (tests/support/osc_decode.hpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 
 function(sparsebody_test name)
   add_executable(${name} ${ARGN})
@@ -46,9 +49,10 @@ if(NOT SPARSEBODY_SANITIZERS)
     SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
-sparsebody_test(cli_tests cli/cli_test.cpp cli/features_cli_test.cpp mocap/source_bvh_fixture.cpp)
+sparsebody_test(cli_tests cli/cli_test.cpp cli/features_cli_test.cpp cli/replay_publish_test.cpp
+  mocap/source_bvh_fixture.cpp)
 target_link_libraries(cli_tests PRIVATE sparsebody_mocap sparsebody_drv_simulated
-  sparsebody_drv_device_log sparsebody_pipeline)
+  sparsebody_drv_device_log sparsebody_pipeline PkgConfig::LIBLO)
 target_compile_definitions(cli_tests PRIVATE SPARSEBODY_CLI="$<TARGET_FILE:sparsebody>")
 add_dependencies(cli_tests sparsebody)
 
@@ -66,3 +70,9 @@ add_test(NAME training_units
   COMMAND /usr/bin/python3 -m unittest discover -s tests -t .
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/training)
 
+
+sparsebody_test(publish_tests publish/osc_writer_test.cpp publish/unity_frame_test.cpp
+  publish/publishers_test.cpp)
+target_link_libraries(publish_tests PRIVATE sparsebody_publish PkgConfig::LIBLO)
+
+add_subdirectory(daemon)

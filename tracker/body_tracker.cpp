@@ -41,7 +41,7 @@ PushResult BodyTracker::push(const DeviceSample& sample) noexcept {
   return aligner_.push(sample);
 }
 
-std::size_t BodyTracker::push_from(DeviceSource& source, TimeNs now) noexcept {
+std::size_t BodyTracker::push_from(DeviceSource& source, TimeNs now, TimeNs* earliest) noexcept {
   std::array<DeviceSample, 64> batch;
   std::size_t total = 0;
   // At most one ring's worth per call: a source that always has more (a looping replay
@@ -49,7 +49,10 @@ std::size_t BodyTracker::push_from(DeviceSource& source, TimeNs now) noexcept {
   // before the caller polls.
   while (total + batch.size() <= Aligner::kRingCapacity) {
     const std::size_t n = source.read(now, batch);
-    for (std::size_t i = 0; i < n; ++i) aligner_.push(batch[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      aligner_.push(batch[i]);
+      if (earliest && batch[i].t_ns < *earliest) *earliest = batch[i].t_ns;
+    }
     total += n;
     if (n < batch.size()) break;
   }

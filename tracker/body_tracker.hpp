@@ -53,7 +53,8 @@ class BodyTracker {
   PushResult push(const DeviceSample& sample) noexcept;
   // The samples `source` has due at `now`, pushed in order, at most Aligner::kRingCapacity
   // per call (poll between calls); returns how many. For live and real-time sources.
-  std::size_t push_from(DeviceSource& source, TimeNs now) noexcept;
+  // `earliest`, if given, is lowered to the oldest timestamp handed over.
+  std::size_t push_from(DeviceSource& source, TimeNs now, TimeNs* earliest = nullptr) noexcept;
   bool poll(TimeNs now, TrackerTick& out) noexcept;
   // Forget every sample and the body's history; the next tick starts a new stream.
   void reset() noexcept;

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdlib>
 #include <malloc.h>
+#include <pthread.h>
 
 extern "C" {
 void* __libc_malloc(std::size_t);
@@ -21,12 +22,22 @@ void __libc_free(void*);
 
 namespace sparsebody::testing {
 inline std::atomic<long> g_allocations{0};
+// 0: every thread's allocations count; else only this pthread's (for code that hands work
+// to a thread of its own, such as the BVH recorder's writer).
+inline std::atomic<pthread_t> g_only_thread{0};
 inline long allocations() {
   return g_allocations.load(std::memory_order_relaxed);
 }
 inline void count_allocation() {
+  const pthread_t only = g_only_thread.load(std::memory_order_relaxed);
+  if (only != 0 && only != pthread_self()) return;
   g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
+// Counts only the calling thread's allocations while it lives.
+struct CountOnlyThisThread {
+  CountOnlyThisThread() { g_only_thread.store(pthread_self()); }
+  ~CountOnlyThisThread() { g_only_thread.store(0); }
+};
 }  // namespace sparsebody::testing
 
 extern "C" {

@@ -1,0 +1,111 @@
+// sparsebodyd's configuration: one TOML file (toml++), validated as a whole. Every mistake
+// is one line naming the file, the line and the key, what is wrong and what is allowed, so
+// that a user fixes them all in one go. `sparsebodyd --check-config FILE` prints them.
+// The commented example is daemon/sparsebodyd.toml.
+//
+// Rules the fields' comments do not say:
+// - Every path in the file (source and recorder paths, calibration.file, state_directory,
+//   status_socket, a model given as a path) is resolved against the config file's folder
+//   and normalised, so the daemon's working directory never matters. An empty path and a
+//   leading '~' (TOML does not expand it) are mistakes. The parser opens nothing but the
+//   config file: a missing source file is reported when the daemon opens it, naming `line`.
+// - Unknown keys are mistakes (a typo must not silently fall back to a default), and so are
+//   keys another kind uses (a demo source's `path`, a bvh recorder's `host`). An explicit
+//   value equal to the default is always fine.
+// - KEY in a message is a dotted path counted as the user counts: `publish[2].port` is the
+//   second [[publish]] table, `publish[1].trackers[3]` the third entry (VRChat tracker 3).
+//   LINE is the offending value's line, or the table's for a missing required key; the
+//   lines come sorted by LINE. A TOML syntax error is one line "FILE:LINE:COL: TOML
+//   syntax: ...", as nothing else can be checked in a file that does not parse. A file
+//   without [[source]] is reported on line 1.
+// - Two network publishers of the same kind to the same host (as written) and port, two
+//   bvh recorders to the same file, or a recorder writing over a source's file, are
+//   mistakes. So is a status_socket path longer than a Unix socket address holds (107).
+// - model.name is kept as given when it is a shipped name (sparsebody, lstm, avatarposer,
+//   ik); a value with a '/' or ending in ".safetensors" is a path; anything else is a
+//   mistake (most likely a misspelt name).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/result.hpp"
+#include "core/skeleton.hpp"
+#include "mocap/length_units.hpp"
+#include "pipeline/aligner_config.hpp"
+
+namespace sparsebody {
+
+struct SourceConfig {
+  enum class Kind { device_log, bvh, demo };  // "device-log", "bvh", "demo"
+  Kind kind = Kind::device_log;
+  std::string path;  // device-log, bvh: resolved against the config file's folder
+  enum class Pace { real_time, as_fast_as_possible };  // "real-time", "as-fast-as-possible"
+  Pace pace = Pace::real_time;
+  bool loop = true;  // false under as-fast-as-possible, where true is refused (it never ends)
+  std::uint64_t seed = 1;  // bvh, demo: the simulated devices' noise
+  double demo_seconds = 10.0;  // demo: length of the procedural motion, [2, 600]
+  int line = 0;  // where the [[source]] table starts, for later errors
+};
+
+struct PublisherConfig {
+  enum class Kind { vmc, vrchat, osc, bvh };  // "vmc", "vrchat", "osc", "bvh"
+  Kind kind = Kind::vmc;
+  std::string host = "127.0.0.1";  // vmc, vrchat, osc: an IPv4/IPv6 address or a host name
+  std::uint16_t port = 0;          // the parser fills in default_port(kind) when unset
+  std::size_t max_datagram_bytes = 1500;  // vmc, osc: [512, 65507]
+  // vrchat: tracker N+1 is trackers[N]; up to 8 joints of core/skeleton.hpp, no repeats.
+  // Default (SlimeVR's map): pelvis, left_ankle, right_ankle, left_knee, right_knee,
+  // spine3, left_elbow, right_elbow: default_vrchat_trackers(), filled in for vrchat only.
+  std::vector<Joint> trackers;
+  bool head_position = true;   // vrchat: /tracking/trackers/head/position every tick
+  bool head_rotation = false;  // vrchat: yaw-only /tracking/trackers/head/rotation
+  std::string path;            // bvh: output file, resolved against the config's folder
+  // bvh, not a config key: the daemon never truncates an earlier recording (it numbers
+  // the new file instead); `sparsebody replay --out-bvh` overwrites, as a command does.
+  bool overwrite = false;
+  LengthUnit unit = LengthUnit::centimetres;  // bvh, not a config key: replay's --out-units
+  int line = 0;  // where the [[publish]] table starts, for later errors
+};
+
+struct DaemonConfig {
+  std::string file;  // the config file as given
+  // [model]
+  std::string model = "sparsebody";  // model.name: a shipped name (sparsebody, lstm, avatarposer, ik) or a resolved path
+  int embedding_cadence = 0;         // [0, 60]; 0: the model's own
+  // [alignment]: how a tick treats a device that has not reported after it yet
+  // (docs/alignment.md). wait: the tick waits for it, about one device period (16 ms p50
+  // for 60-90 Hz devices); extrapolate: the tick goes out on time, the device extrapolated
+  // up to max_extrapolation_ms ([0, 100]) past its newest sample.
+  LatePolicy late_policy = LatePolicy::wait;
+  double max_extrapolation_ms = 20.0;
+  // [calibration]
+  std::string calibration_file;  // calibration.file; "" : <state_directory>/calibration.toml
+  // [daemon]
+  std::string state_directory;  // "": $STATE_DIRECTORY, else ~/.local/state/sparsebody
+  std::string status_socket;    // "": $RUNTIME_DIRECTORY/status.sock, else $XDG_RUNTIME_DIR/sparsebody/status.sock, else /tmp/sparsebody-<uid>/status.sock
+  std::string log_level = "info";  // trace, debug, info, warn, error
+  std::vector<SourceConfig> sources;      // [[source]], at least one
+  std::vector<PublisherConfig> publishers;  // [[publish]], zero or more
+};
+
+// Parses and validates `text` as if read from `file` (for messages and relative paths).
+// The Error's message holds one line per mistake, "FILE:LINE: KEY: what; what to do".
+Result<DaemonConfig> parse_daemon_config(std::string_view text, const std::string& file);
+// Reads `file` first: one line "FILE: cannot open for reading: <the OS's reason>" if it can't.
+Result<DaemonConfig> load_daemon_config(const std::string& file);
+
+// The config's spellings: "device-log", "real-time", "vrchat", ...
+std::string_view to_string(SourceConfig::Kind k);
+std::string_view to_string(SourceConfig::Pace p);
+std::string_view to_string(PublisherConfig::Kind k);
+std::optional<PublisherConfig::Kind> publisher_kind_from_string(std::string_view text);
+
+// 39539 vmc (a VMC Marionette), 9000 vrchat (VRChat's OSC input), 9100 osc; 0 for bvh.
+std::uint16_t default_port(PublisherConfig::Kind k);
+
+}  // namespace sparsebody

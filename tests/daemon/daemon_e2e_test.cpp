@@ -1,0 +1,461 @@
+// sparsebodyd end to end: the real binary, a device log replayed in real time, and liblo's
+// oscdump (a real OSC receiver) on loopback ports.
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/skeleton.hpp"
+#include "core/text_file.hpp"
+#include "drivers/device_log/device_log.hpp"
+#include "drivers/simulated/device_simulator.hpp"
+#include "mocap/demo_motion.hpp"
+#include "mocap/motion_loader.hpp"
+#include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "tests/support/udp_receiver.hpp"
+
+namespace sparsebody {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::Process;
+
+const std::string kDaemon = SPARSEBODYD;
+const std::string kCli = SPARSEBODY_CLI;
+
+std::uint16_t free_udp_port() {
+  testing::UdpReceiver r;
+  return r.port();
+}
+
+std::string read(const std::filesystem::path& p) {
+  auto t = read_text_file(p.string());
+  return t ? t.value() : "";
+}
+
+void write(const std::filesystem::path& p, const std::string& text) {
+  ASSERT_TRUE(write_text_file(p.string(), text));
+}
+
+// A device log of the demo motion, as a headset and controllers would record it.
+std::string demo_log(const std::filesystem::path& dir, double seconds) {
+  const auto path = (dir / "devices.csv").string();
+  SimulatorSettings s = default_simulator_settings();
+  EXPECT_TRUE(write_device_log(path, simulate_devices(make_demo_motion(seconds, 60.0), s)));
+  return path;
+}
+
+struct DumpLine {
+  std::string address;
+  std::string types;
+  std::vector<std::string> args;
+};
+
+// oscdump's lines: "[timetag] /address types arg arg ...", strings in double quotes.
+std::vector<DumpLine> parse_oscdump(const std::string& text) {
+  std::vector<DumpLine> out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string w;
+    DumpLine d;
+    while (words >> w && w.front() != '/') {
+    }
+    if (w.empty() || w.front() != '/') continue;
+    d.address = w;
+    words >> d.types;
+    while (words >> w) {
+      if (w.size() >= 2 && w.front() == '"' && w.back() == '"') w = w.substr(1, w.size() - 2);
+      d.args.push_back(w);
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+// One tick of VMC messages: from a /VMC/Ext/OK to the next.
+std::vector<std::vector<DumpLine>> split_ticks(const std::vector<DumpLine>& lines) {
+  std::vector<std::vector<DumpLine>> ticks;
+  for (const auto& l : lines) {
+    if (l.address == "/VMC/Ext/OK") ticks.emplace_back();
+    if (!ticks.empty()) ticks.back().push_back(l);
+  }
+  return ticks;
+}
+
+// The avatar a VMC receiver poses from one tick's bones (FK over the humanoid hierarchy,
+// which has our joints' parents), in Unity's frame.
+struct AvatarPose {
+  std::array<Quat, kJointCount> rotation;
+  std::array<Vec3, kJointCount> position;
+  bool complete = false;
+};
+
+AvatarPose pose_avatar(const std::vector<DumpLine>& tick) {
+  static const std::array<std::string, kJointCount> names = {
+      "Hips", "LeftUpperLeg", "RightUpperLeg", "Spine", "LeftLowerLeg", "RightLowerLeg",
+      "Chest", "LeftFoot", "RightFoot", "UpperChest", "LeftToes", "RightToes", "Neck",
+      "LeftShoulder", "RightShoulder", "Head", "LeftUpperArm", "RightUpperArm", "LeftLowerArm",
+      "RightLowerArm", "LeftHand", "RightHand"};
+  std::map<std::string, std::pair<Vec3, Quat>> bones;
+  for (const auto& l : tick)
+    if (l.address == "/VMC/Ext/Bone/Pos" && l.args.size() == 8)
+      bones[l.args[0]] = {Vec3(std::stod(l.args[1]), std::stod(l.args[2]), std::stod(l.args[3])),
+                          Quat(std::stod(l.args[7]), std::stod(l.args[4]), std::stod(l.args[5]),
+                               std::stod(l.args[6]))};
+  AvatarPose a;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const auto it = bones.find(names[j]);
+    if (it == bones.end()) return a;
+    const auto [p, q] = it->second;
+    const int parent = kJointParents[j];
+    if (parent < 0) {
+      a.rotation[j] = q.normalized();
+      a.position[j] = p;
+    } else {
+      const auto pj = static_cast<std::size_t>(parent);
+      a.rotation[j] = (a.rotation[pj] * q).normalized();
+      a.position[j] = a.position[pj] + a.rotation[pj] * p;
+    }
+  }
+  a.complete = true;
+  return a;
+}
+
+class Dump {
+ public:
+  Dump(const std::filesystem::path& dir, const std::string& name)
+      : port_(free_udp_port()), out_(dir / (name + ".txt")),
+        process_({"oscdump", "-L", std::to_string(port_)}, out_.string(),
+                 (dir / (name + ".err")).string()) {
+    std::this_thread::sleep_for(100ms);  // bound before anything is sent
+  }
+  std::uint16_t port() const { return port_; }
+  std::vector<DumpLine> lines() { return parse_oscdump(read(out_)); }
+
+ private:
+  std::uint16_t port_;
+  std::filesystem::path out_;
+  Process process_;
+};
+
+// The daemon's status as `sparsebody status --json` prints it (null if it did not answer).
+nlohmann::json status_of(const std::string& socket) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto out = dir / ("status_" + std::to_string(::getpid()) + ".json");
+  Process p({kCli, "status", "--json", "--socket", socket}, out.string(), out.string() + ".err");
+  if (p.wait(5s) != 0) return nullptr;
+  return nlohmann::json::parse(read(out), nullptr, false);
+}
+
+struct Daemon {
+  Daemon(const testing::TempDir& dir, const std::string& config,
+         std::vector<std::pair<std::string, std::string>> env = {})
+      : config_path(dir.path() / "sparsebodyd.toml"), log(dir.path() / "daemon.log"),
+        socket((dir.path() / "status.sock").string()) {
+    write(config_path, config);
+    env.push_back({"STATE_DIRECTORY", (dir.path() / "state").string()});
+    process = std::make_unique<Process>(
+        std::vector<std::string>{kDaemon, "--config", config_path.string()},
+        (dir.path() / "daemon.out").string(), log.string(), env);
+  }
+  bool serving() {
+    return testing::eventually([&] { return status_of(socket).is_object() || !process->running(); }, 10s) &&
+           process->running();
+  }
+  std::filesystem::path config_path, log;
+  std::string socket;
+  std::unique_ptr<Process> process;
+};
+
+std::string daemon_section(const testing::TempDir& dir) {
+  return "[daemon]\nstatus_socket = \"" + (dir.path() / "status.sock").string() + "\"\n";
+}
+
+TEST(Daemon, ReplaysALogToEveryPublisherAndExitsWhenItEnds) {
+  testing::TempDir dir;
+  const std::string log = demo_log(dir.path(), 3.0);
+  Dump vmc(dir.path(), "vmc"), vrchat(dir.path(), "vrchat"), osc(dir.path(), "osc");
+  const auto bvh = dir.path() / "body.bvh";
+  const std::string config = daemon_section(dir) +
+                             "[[source]]\nkind = \"device-log\"\npath = \"" + log +
+                             "\"\nloop = false\n"
+                             "[[publish]]\nkind = \"vmc\"\nport = " + std::to_string(vmc.port()) + "\n"
+                             "[[publish]]\nkind = \"vrchat\"\nport = " + std::to_string(vrchat.port()) + "\n"
+                             "[[publish]]\nkind = \"osc\"\nport = " + std::to_string(osc.port()) + "\n"
+                             "[[publish]]\nkind = \"bvh\"\npath = \"" + bvh.string() + "\"\n";
+  Daemon d(dir, config);
+  const auto rc = d.process->wait(20s);
+  ASSERT_TRUE(rc.has_value()) << "still running after the 3 s log ended";
+  EXPECT_EQ(*rc, 0) << read(d.log);
+  EXPECT_NE(read(d.log).find("every source has ended"), std::string::npos) << read(d.log);
+  std::this_thread::sleep_for(200ms);
+
+  // VMC: every humanoid bone by its Unity name, plausible local poses.
+  const auto v = vmc.lines();
+  std::set<std::string> bones;
+  std::size_t oks = 0;
+  for (const auto& l : v) {
+    if (l.address == "/VMC/Ext/OK") ++oks;
+    if (l.address != "/VMC/Ext/Bone/Pos") continue;
+    ASSERT_EQ(l.types, "sfffffff");
+    ASSERT_EQ(l.args.size(), 8u);
+    bones.insert(l.args[0]);
+    double norm = 0;
+    for (int k = 4; k < 8; ++k) norm += std::pow(std::stod(l.args[k]), 2);
+    EXPECT_NEAR(norm, 1.0, 1e-3) << l.args[0];
+    if (l.args[0] == "Hips") {
+      EXPECT_GT(std::stod(l.args[2]), 0.6);  // the pelvis of a standing adult, in metres
+      EXPECT_LT(std::stod(l.args[2]), 1.2);
+    }
+  }
+  EXPECT_EQ(bones.size(), 22u);
+  for (const char* b : {"Hips", "Spine", "Chest", "UpperChest", "Neck", "Head", "LeftUpperArm",
+                        "RightLowerArm", "LeftHand", "RightUpperLeg", "LeftFoot", "RightToes"})
+    EXPECT_TRUE(bones.count(b)) << b;
+  EXPECT_GT(oks, 60u);  // about 90 ticks in 3 s at 30 Hz, less the start and the end
+  EXPECT_LT(oks, 100u);
+  // The avatar a receiver would pose from each tick's rotations stands upright: hips up, the
+  // neck bone within 20 degrees of vertical, the head facing the way the demo walks (+Z).
+  std::size_t posed = 0;
+  double facing = 0.0;
+  for (const auto& tick : split_ticks(v)) {
+    const AvatarPose a = pose_avatar(tick);
+    if (!a.complete) continue;
+    ++posed;
+    // An avatar's neck bone points up its own +Y at rest: where it points now.
+    const Vec3 neck = a.rotation[index(Joint::neck)] * Vec3::UnitY();
+    EXPECT_GT(neck.y(), std::cos(20.0 / 180.0 * 3.14159265)) << "the head is bent over";
+    EXPECT_GT((a.rotation[0] * Vec3::UnitY()).y(), std::cos(30.0 / 180.0 * 3.14159265)) << "the hips lie down";
+    facing += (a.rotation[index(Joint::head)] * Vec3::UnitZ()).z();
+  }
+  EXPECT_GT(posed, 60u);
+  EXPECT_GT(facing / static_cast<double>(posed), 0.7);
+
+  // VRChat: the eight default trackers and the head; positions in metres.
+  std::set<std::string> addresses;
+  for (const auto& l : vrchat.lines()) {
+    addresses.insert(l.address);
+    ASSERT_EQ(l.types, "fff");
+    if (l.address == "/tracking/trackers/1/position") {
+      EXPECT_GT(std::stod(l.args[1]), 0.6);
+      EXPECT_LT(std::stod(l.args[1]), 1.2);
+    }
+  }
+  EXPECT_EQ(addresses.size(), 17u);
+  EXPECT_TRUE(addresses.count("/tracking/trackers/8/rotation"));
+  EXPECT_TRUE(addresses.count("/tracking/trackers/head/position"));
+
+  // Plain OSC: a frame message per tick, then every joint.
+  std::size_t frames = 0;
+  std::set<std::string> joints;
+  for (const auto& l : osc.lines()) {
+    if (l.address == "/sparsebody/frame") {
+      ++frames;
+      EXPECT_EQ(l.types, "hhiiiiii");
+    } else {
+      EXPECT_EQ(l.types, "fffffff");
+      joints.insert(l.address);
+    }
+  }
+  EXPECT_EQ(frames, oks);
+  EXPECT_EQ(joints.size(), 22u);
+  EXPECT_TRUE(joints.count("/sparsebody/joint/left_wrist"));
+
+  // The recording parses back with our importer, one frame per tick.
+  auto back = load_canonical_motion(bvh.string());
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back.value().motion.frames.size(), oks);
+}
+
+TEST(Daemon, SighupWithABadConfigKeepsRunningAndSigtermStopsWithinASecond) {
+  testing::TempDir dir;
+  Dump osc(dir.path(), "osc");
+  const std::string good = daemon_section(dir) + "[[source]]\nkind = \"demo\"\n[[publish]]\nkind = \"osc\"\nport = " +
+                           std::to_string(osc.port()) + "\n";
+  Daemon d(dir, good);
+  ASSERT_TRUE(d.serving()) << read(d.log);
+  write(d.config_path, good + "[[publish]]\nkind = \"vmc\"\nport = 70000\n");
+  d.process->signal(SIGHUP);
+  ASSERT_TRUE(testing::eventually([&] { return read(d.log).find("reload failed") != std::string::npos; }, 5s))
+      << read(d.log);
+  EXPECT_NE(read(d.log).find("sparsebodyd.toml:10: publish[2].port: 70000 is out of range"), std::string::npos)
+      << read(d.log);
+  EXPECT_TRUE(d.process->running());
+  const auto before = osc.lines().size();
+  std::this_thread::sleep_for(500ms);
+  EXPECT_GT(osc.lines().size(), before) << "the old config stopped publishing";
+  EXPECT_TRUE(status_of(d.socket).is_object());
+
+  // A good config is taken.
+  write(d.config_path, good + "[model]\nname = \"ik\"\n");
+  d.process->signal(SIGHUP);
+  ASSERT_TRUE(testing::eventually([&] { return read(d.log).find("reloaded") != std::string::npos; }, 10s))
+      << read(d.log);
+  ASSERT_TRUE(testing::eventually([&] { return status_of(d.socket)["model"].value("kind", "") == "ik"; }, 5s));
+
+  const auto t0 = std::chrono::steady_clock::now();
+  d.process->signal(SIGTERM);
+  const auto rc = d.process->wait(5s);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 0) << read(d.log);
+  EXPECT_LT(took, 1s) << "SIGTERM took " << std::chrono::duration<double>(took).count() << " s";
+  EXPECT_FALSE(std::filesystem::exists(d.socket)) << "the status socket was left behind";
+}
+
+TEST(Daemon, PublishingToAClosedPortIsLoggedAndSurvived) {
+  testing::TempDir dir;
+  const std::uint16_t closed = free_udp_port();
+  Daemon d(dir, daemon_section(dir) + "[[source]]\nkind = \"demo\"\n[[publish]]\nkind = \"vmc\"\nport = " +
+                    std::to_string(closed) + "\n");
+  ASSERT_TRUE(d.serving()) << read(d.log);
+  ASSERT_TRUE(testing::eventually([&] { return read(d.log).find("Connection refused") != std::string::npos; }, 5s))
+      << read(d.log);
+  EXPECT_NE(read(d.log).find("nothing listens on that port"), std::string::npos);
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_TRUE(d.process->running());
+  // Rate-limited: one line, not one per datagram.
+  std::size_t lines = 0;
+  for (std::size_t at = 0; (at = read(d.log).find("not delivered", at)) != std::string::npos; ++at) ++lines;
+  EXPECT_EQ(lines, 1u) << read(d.log);
+  const auto status = status_of(d.socket);
+  EXPECT_GT(status["publishers"][0]["send_failures"].value("refused", 0), 0) << status.dump();
+  d.process->signal(SIGTERM);
+  EXPECT_EQ(d.process->wait(5s), 0);
+}
+
+TEST(Daemon, CheckConfigPrintsEveryMistakeOnALineOfItsOwn) {
+  testing::TempDir dir;
+  const auto bad = dir.path() / "bad.toml";
+  write(bad,
+        "[model]\nname = \"sparsbody\"\n"        // 2: unknown model
+        "[[source]]\nkind = \"webcam\"\n"        // 4: unknown kind
+        "[[source]]\nkind = \"demo\"\nseconds = 1\n"  // 7: out of range
+        "[[publish]]\nkind = \"vmc\"\nport = \"x\"\n"  // 10: wrong type
+        "[[publish]]\nkind = \"vrchat\"\ntrackers = [\"hips\"]\n"  // 13: unknown joint
+        "[[publish]]\nkind = \"osc\"\ncolour = 1\n");  // 16: unknown key
+  Process p({kDaemon, "--check-config", bad.string()}, (dir.path() / "out").string(),
+            (dir.path() / "err").string());
+  EXPECT_EQ(p.wait(10s), 2);
+  const std::string err = read(dir.path() / "err");
+  std::istringstream in(err);
+  std::string line;
+  std::vector<int> at;
+  while (std::getline(in, line)) {
+    ASSERT_EQ(line.rfind(bad.string() + ":", 0), 0u) << line;
+    at.push_back(std::stoi(line.substr(bad.string().size() + 1)));
+  }
+  EXPECT_EQ(at, (std::vector<int>{2, 4, 7, 10, 13, 16})) << err;
+
+  const auto good = dir.path() / "good.toml";
+  write(good, "[[source]]\nkind = \"demo\"\n");
+  Process ok({kDaemon, "--check-config", good.string()}, (dir.path() / "out2").string(),
+             (dir.path() / "err2").string());
+  EXPECT_EQ(ok.wait(10s), 0);
+  EXPECT_NE(read(dir.path() / "out2").find("valid"), std::string::npos);
+}
+
+TEST(Daemon, AMissingSourceFileStopsTheStartWithItsLine) {
+  testing::TempDir dir;
+  Daemon d(dir, daemon_section(dir) + "[[source]]\nkind = \"device-log\"\npath = \"missing.csv\"\n");
+  EXPECT_EQ(d.process->wait(10s), 1);
+  EXPECT_NE(read(d.log).find("sparsebodyd.toml:3: source: "), std::string::npos) << read(d.log);
+  EXPECT_NE(read(d.log).find("missing.csv"), std::string::npos) << read(d.log);
+}
+
+// The systemd protocol, without systemd: a datagram socket at $NOTIFY_SOCKET.
+TEST(Daemon, TellsSystemdItIsReadyAliveReloadingAndStopping) {
+  testing::TempDir dir;
+  const std::string path = (dir.path() / "notify.sock").string();
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  timeval tv{0, 100000};
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::string heard;
+  const auto listen_for = [&](const std::string& what, std::chrono::milliseconds deadline) {
+    return testing::eventually(
+        [&] {
+          char buf[4096];
+          const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+          if (n > 0) heard += std::string(buf, static_cast<std::size_t>(n)) + "\n";
+          return heard.find(what) != std::string::npos;
+        },
+        deadline);
+  };
+  Daemon d(dir, daemon_section(dir) + "[[source]]\nkind = \"demo\"\n",
+           {{"NOTIFY_SOCKET", path}, {"WATCHDOG_USEC", "500000"}});
+  EXPECT_TRUE(listen_for("READY=1", 10s)) << heard << read(d.log);
+  EXPECT_TRUE(listen_for("WATCHDOG=1", 2s)) << heard;
+  EXPECT_TRUE(listen_for("STATUS=", 7s)) << heard;
+  heard.clear();
+  d.process->signal(SIGHUP);
+  EXPECT_TRUE(listen_for("RELOADING=1", 5s)) << heard;
+  EXPECT_TRUE(listen_for("READY=1", 10s)) << heard;
+  d.process->signal(SIGTERM);
+  EXPECT_TRUE(listen_for("STOPPING=1", 5s)) << heard;
+  EXPECT_EQ(d.process->wait(5s), 0);
+  ::close(fd);
+}
+
+TEST(Daemon, CalibratesLiveSavesItAndUsesItAtTheNextStart) {
+  testing::TempDir dir;
+  const std::string config = daemon_section(dir) + "[[source]]\nkind = \"demo\"\n";
+  {
+    Daemon d(dir, config);
+    ASSERT_TRUE(d.serving()) << read(d.log);
+    const auto out = dir.path() / "calibrate.out";
+    Process c({kCli, "calibrate", "--live", "--socket", d.socket, "--standing-seconds", "1",
+               "--tpose-seconds", "0.5"},
+              out.string(), (dir.path() / "calibrate.err").string());
+    ASSERT_EQ(c.wait(20s), 0) << read(dir.path() / "calibrate.err") << read(d.log);
+    const std::string said = read(out);
+    EXPECT_NE(said.find("Stand upright"), std::string::npos) << said;
+    EXPECT_NE(said.find("T-pose"), std::string::npos) << said;
+    EXPECT_NE(said.find("applied and saved"), std::string::npos) << said;
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / "state" / "calibration.toml"));
+    const auto status = status_of(d.socket);
+    EXPECT_TRUE(status["calibration"].value("calibrated", false)) << status.dump();
+    EXPECT_GT(status["calibration"].value("headset_height_m", 0.0), 1.4) << status.dump();
+    d.process->signal(SIGTERM);
+    EXPECT_EQ(d.process->wait(5s), 0);
+  }
+  Daemon again(dir, config);
+  ASSERT_TRUE(again.serving()) << read(again.log);
+  EXPECT_NE(read(again.log).find("calibration.toml"), std::string::npos) << read(again.log);
+  again.process->signal(SIGTERM);
+  EXPECT_EQ(again.process->wait(5s), 0);
+}
+
+TEST(Daemon, StaysUnder64MegabytesResident) {
+  testing::TempDir dir;
+  Dump vmc(dir.path(), "vmc");
+  Daemon d(dir, daemon_section(dir) + "[[source]]\nkind = \"demo\"\n[[publish]]\nkind = \"vmc\"\nport = " +
+                    std::to_string(vmc.port()) + "\n[[publish]]\nkind = \"osc\"\n");
+  ASSERT_TRUE(d.serving()) << read(d.log);
+  std::this_thread::sleep_for(2s);
+  const std::string status = read("/proc/" + std::to_string(d.process->pid()) + "/status");
+  const auto at = status.find("VmHWM:");
+  ASSERT_NE(at, std::string::npos);
+  const long kb = std::stol(status.substr(at + 6));
+  RecordProperty("peak_resident_kb", static_cast<int>(kb));
+  std::cout << "sparsebodyd peak resident memory: " << static_cast<double>(kb) / 1024.0 << " MB\n";
+  EXPECT_LT(kb, 64 * 1024);
+  d.process->signal(SIGTERM);
+  EXPECT_EQ(d.process->wait(5s), 0);
+}
+
+}  // namespace
+}  // namespace sparsebody
