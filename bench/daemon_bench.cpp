@@ -5,7 +5,8 @@
 //     arrival of its last datagram minus the earliest its last sample can have arrived
 //     (the oldest sample handed over in the loop round that produced it: an upper bound),
 //     next to the tracker's own time per tick in the same run;
-//  2. replay as fast as possible, publishing both, as a multiple of real time;
+//  2. replay as fast as possible, recording a BVH (what the daemon allows at that pace) and
+//     with no publisher, as multiples of real time;
 //  3. this process's peak resident memory.
 //   daemon_bench [seconds of real-time run, default 20]
 #include <arpa/inet.h>
@@ -207,28 +208,41 @@ int run(double seconds) {
                 percentile(to_arrival, 0.99) / std::max(1e-9, snapshot->compute.percentile_ms(0.99)));
     print_sleep_baseline(snapshot->realtime_priority);
   }
-  // 2. As fast as possible.
-  {
-    FrameReceiver osc, vmc;
+  // 2. As fast as possible: what the daemon allows then, recording a BVH, and the session
+  //    alone (no publisher) as the baseline.
+  for (const bool record : {false, true}) {
     SourceConfig demo;
     demo.kind = SourceConfig::Kind::demo;
     demo.demo_seconds = 120.0;
     demo.pace = SourceConfig::Pace::as_fast_as_possible;
     demo.loop = false;
-    auto session = Session::create(config_with(demo, osc.port(), vmc.port()));
+    DaemonConfig c;
+    c.file = "daemon_bench";
+    c.calibration_file = "/nonexistent/calibration.toml";
+    c.sources.push_back(demo);
+    const std::string path = "/tmp/daemon_bench_" + std::to_string(::getpid()) + ".bvh";
+    if (record) {
+      PublisherConfig p;
+      p.kind = PublisherConfig::Kind::bvh;
+      p.path = path;
+      p.overwrite = true;
+      c.publishers.push_back(p);
+    }
+    auto session = Session::create(c);
     if (!session) return 1;
     const auto t0 = std::chrono::steady_clock::now();
     session.value()->start();
     while (!session.value()->finished()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     (void)session.value()->stop();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     auto snapshot = std::make_unique<SessionSnapshot>();
     session.value()->snapshot(*snapshot);
     const double played = static_cast<double>(snapshot->ticks) / session.value()->rate_hz();
-    std::printf("as fast as possible, %.0f s of the demo, VMC + plain OSC to loopback receivers:\n",
-                played);
+    std::printf("as fast as possible, %.0f s of the demo, %s:\n", played,
+                record ? "recorded as BVH" : "no publisher");
     std::printf("  %llu ticks in %.3f s: %.0fx real time\n",
                 static_cast<unsigned long long>(snapshot->ticks), wall, played / wall);
+    std::remove(path.c_str());
   }
   std::printf("peak resident memory of this process: %.1f MB\n",
               static_cast<double>(peak_resident_kb()) / 1024.0);

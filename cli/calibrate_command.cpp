@@ -80,15 +80,16 @@ int run_live(const CalibrateOptions& o) {
                   << c.value("phase_left_s", 0.0) << " s)" << std::endl;
     }
     if (c.value("completed", 0) > completed) {
+      const std::string result = c.value("result", "");
       const std::string message = c.value("message", "");
-      if (message.empty()) continue;  // the daemon is still saving it
-      if (message.rfind("failed", 0) == 0)
+      if (result.empty()) continue;  // the daemon is still saving it
+      if (result == "failed")
         return fail("calibrate", Error{"the daemon could not calibrate: " + message});
       std::cout << "sparsebody calibrate: headset height " << c.value("headset_height_m", 0.0)
                 << " m, controller span " << c.value("controller_span_m", 0.0) << " m"
                 << (c.value("span_measured", false) ? "" : " (no T-pose seen: derived from height)")
-                << "; " << message << "\n";
-      return message.rfind("applied and saved", 0) == 0 ? 0 : 1;
+                << "; " << (result == "applied" ? "applied and " : "applied but not saved: ") << message << "\n";
+      return result == "applied" ? 0 : 1;
     }
     if (now.value().value("finished", false))
       return fail("calibrate", Error{"the daemon's sources ended before the calibration did"});

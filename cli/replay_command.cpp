@@ -146,7 +146,7 @@ int run_replay(const ReplayOptions& o) {
   for (const auto& p : s.publishers()) {
     const PublisherStats st = p->stats();
     std::cout << "  " << p->kind() << " " << p->target() << ": " << st.ticks << " ticks";
-    if (p->kind() != "bvh")
+    if (p->networked())
       std::cout << ", " << st.send.datagrams << " datagrams, " << st.send.failures()
                 << " not delivered";
     std::cout << "\n";

@@ -22,12 +22,14 @@ target_link_libraries(sparsebody_daemon
     nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus Boost::headers spdlog::spdlog fmt::fmt PkgConfig::SYSTEMD)
 
+include(GNUInstallDirs)
 add_executable(sparsebodyd main.cpp)
 target_link_libraries(sparsebodyd PRIVATE sparsebody_daemon CLI11::CLI11 sparsebody_warnings)
+target_compile_definitions(sparsebodyd PRIVATE
+  SPARSEBODY_DEFAULT_CONFIG="${CMAKE_INSTALL_FULL_SYSCONFDIR}/sparsebody/sparsebodyd.toml")
 
 # cmake --install: the daemon, its unit (paths filled in for this prefix), the example
 # config as the service's config, the udev rules and the group they name.
-include(GNUInstallDirs)
 # Relative to the install prefix (so that DESTDIR and --prefix move them); the unit's own
 # paths are the configured prefix's. Packagers: -DCMAKE_INSTALL_PREFIX=/usr
 # -DCMAKE_INSTALL_SYSCONFDIR=/etc.

@@ -479,6 +479,7 @@ void read_model(Reader& r, DaemonConfig& c) {
   r.check_keys(kModelKeys, 0, "in [model]", kNoKind);
   if (const auto name = r.string("name", "a shipped model name or a .safetensors path")) {
     const toml::node& at = *r.find("name");
+    c.model_line = line_of(at.source());
     const bool shipped =
         std::find(kShippedModels.begin(), kShippedModels.end(), *name) != kShippedModels.end();
     const bool is_path = name->find('/') != std::string::npos || name->ends_with(".safetensors");
@@ -789,6 +790,13 @@ Result<DaemonConfig> parse_daemon_config(std::string_view text, const std::strin
     Reader r(m, *t, key, dir);
     c.sources.push_back(read_source(r));
   }
+  // Every source kind so far reports the headset and both controllers, and each device
+  // role takes one source (daemon/session.cpp checks the roles themselves).
+  if (sources.size() > 1)
+    m.add(line_of(sources[1].first->source()), sources[1].second,
+          "a second source; source[1] (line " + std::to_string(c.sources[0].line) +
+              ") already reports the headset and both controllers, and each device has one "
+              "source: keep one [[source]]");
   // Absent or `source = []`; other shapes were reported by table_array().
   const toml::node* source_node = root.get("source");
   if (!source_node || (source_node->is_array() && source_node->as_array()->empty()))

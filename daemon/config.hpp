@@ -77,6 +77,7 @@ struct DaemonConfig {
   // [model]
   std::string model = "sparsebody";  // model.name: a shipped name (sparsebody, lstm, avatarposer, ik) or a resolved path
   int embedding_cadence = 0;         // [0, 60]; 0: the model's own
+  int model_line = 0;                // where model.name is (0: not given), for later errors
   // [alignment]: how a tick treats a device that has not reported after it yet
   // (docs/alignment.md). wait: the tick waits for it, about one device period (16 ms p50
   // for 60-90 Hz devices); extrapolate: the tick goes out on time, the device extrapolated

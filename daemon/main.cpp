@@ -9,7 +9,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"sparsebodyd: full-body tracking from a headset and two controllers, "
                "published over VMC, VRChat OSC, plain OSC and BVH"};
-  std::string config = "/etc/sparsebody/sparsebodyd.toml";
+  std::string config = SPARSEBODY_DEFAULT_CONFIG;  // where `cmake --install` puts it
   std::string check;
   app.add_option("-c,--config", config, "the TOML config (commented example: sparsebodyd.toml)");
   app.add_option("--check-config", check, "validate a config, print every mistake, and exit");

@@ -38,6 +38,7 @@ std::string default_status_socket_path() {
 }
 
 std::string find_status_socket() {
+  // The unit's RuntimeDirectory=sparsebody (daemon/systemd/sparsebodyd.service.in).
   const std::string service = "/run/sparsebody/status.sock";
   std::error_code ec;
   if (std::filesystem::exists(service, ec)) return service;

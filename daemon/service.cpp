@@ -100,7 +100,7 @@ class Service {
       SessionSnapshot& s = *status_snapshot_;
       std::lock_guard lock(status_mutex_);
       session->snapshot(s);
-      return status_json(*session, s, calibration_message()).dump();
+      return status_json(*session, s, calibration_outcome()).dump();
     }
     if (request.rfind("calibrate", 0) == 0) {
       CalibrationTiming timing;
@@ -116,7 +116,7 @@ class Service {
               .dump();
         timing = {standing, tpose};
       }
-      set_calibration_message("");
+      set_calibration_outcome("", "");
       session->request_calibration(timing);
       spdlog::info("live calibration: stand still for {:.0f} s, then hold a T-pose for {:.0f} s",
                    timing.standing_seconds, timing.tpose_seconds);
@@ -152,13 +152,13 @@ class Service {
     sd_notify(0, "READY=1");
   }
 
-  std::string calibration_message() {
+  CalibrationOutcome calibration_outcome() {
     std::lock_guard lock(message_mutex_);
-    return calibration_message_;
+    return calibration_outcome_;
   }
-  void set_calibration_message(std::string m) {
+  void set_calibration_outcome(std::string result, std::string message) {
     std::lock_guard lock(message_mutex_);
-    calibration_message_ = std::move(m);
+    calibration_outcome_ = {std::move(result), std::move(message)};
   }
 
   void save_calibration_result(Session& session) {
@@ -167,7 +167,7 @@ class Service {
     if (!result->ok()) {
       spdlog::warn("live calibration failed: {}; the previous skeleton stays",
                    result->error().message);
-      set_calibration_message("failed: " + result->error().message);
+      set_calibration_outcome("failed", result->error().message);
       return;
     }
     const Calibration& c = result->value();
@@ -176,10 +176,10 @@ class Service {
     std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
     if (Status s = save_calibration(path, c); !s) {
       spdlog::error("live calibration applied but not saved: {}", s.error().message);
-      set_calibration_message("applied but not saved: " + s.error().message);
+      set_calibration_outcome("not_saved", s.error().message);
       return;
     }
-    set_calibration_message("applied and saved to " + path);
+    set_calibration_outcome("applied", "saved to " + path);
     spdlog::info("live calibration applied and saved to {}: headset {:.3f} m, span {:.3f} m{}",
                    path, c.headset_height_m, c.controller_span_m,
                    c.span_measured ? "" : " (no T-pose seen: span from height)");
@@ -233,8 +233,8 @@ class Service {
   std::shared_ptr<Session> session_;
   std::unique_ptr<StatusServer> status_server_;
   PublisherMonitor monitor_;
-  std::mutex message_mutex_;  // guards calibration_message_
-  std::string calibration_message_;
+  std::mutex message_mutex_;  // guards calibration_outcome_
+  CalibrationOutcome calibration_outcome_;
   std::mutex status_mutex_;  // the status thread's snapshot
   std::unique_ptr<SessionSnapshot> status_snapshot_ = std::make_unique<SessionSnapshot>();
   std::unique_ptr<SessionSnapshot> control_snapshot_ = std::make_unique<SessionSnapshot>();

@@ -31,8 +31,10 @@ constexpr int kRealTimePriority = 10;
 // Loop rounds between copies of the snapshot for other threads (10 ms).
 constexpr std::uint64_t kShareEvery = 20;
 
+// "FILE:LINE: KEY: ", or "FILE: KEY: " for a default (no line in the file).
 std::string where(const std::string& file, int line, std::string_view what) {
-  return file + ":" + std::to_string(line) + ": " + std::string(what) + ": ";
+  return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " +
+         std::string(what) + ": ";
 }
 
 // The earliest a tick can have become ready, so that timing from it bounds the latency from
@@ -116,9 +118,9 @@ Result<std::unique_ptr<Session>> Session::create(const DaemonConfig& config,
                                                  std::vector<std::unique_ptr<DeviceSource>> sources,
                                                  std::optional<Skeleton> skeleton) {
   auto model = load_model(config.model);
-  if (!model) return Error{config.file + ": model: " + model.error().message};
+  if (!model) return Error{where(config.file, config.model_line, "model.name") + model.error().message};
   if (model.value()->info().velocity_source != VelocitySource::world)
-    return Error{config.file + ": model: " + config.model + " was trained on normalised "
+    return Error{where(config.file, config.model_line, "model.name") + config.model + " was trained on normalised "
                  "velocities (a model-card ablation), which live input cannot give; use a "
                  "shipped model"};
 
@@ -176,12 +178,16 @@ Result<std::unique_ptr<Session>> Session::create(const DaemonConfig& config,
   auto tracker = BodyTracker::create(model.value(), options);
   if (!tracker) return Error{config.file + ": " + tracker.error().message};
 
+  // Recorders last: a network publisher that cannot start must not leave a new, empty
+  // recording behind.
   std::vector<std::unique_ptr<Publisher>> publishers;
-  for (const PublisherConfig& p : config.publishers) {
-    auto publisher = make_publisher(p, tracker.value().rate_hz());
-    if (!publisher) return Error{where(config.file, p.line, "publish") + publisher.error().message};
-    publishers.push_back(std::move(publisher.value()));
-  }
+  for (const bool recorders : {false, true})
+    for (const PublisherConfig& p : config.publishers) {
+      if ((p.kind == PublisherConfig::Kind::bvh) != recorders) continue;
+      auto publisher = make_publisher(p, tracker.value().rate_hz());
+      if (!publisher) return Error{where(config.file, p.line, "publish") + publisher.error().message};
+      publishers.push_back(std::move(publisher.value()));
+    }
   return std::unique_ptr<Session>(new Session(config, std::move(sources), std::move(tracker.value()),
                                               std::move(publishers), calibrated,
                                               std::move(calibration_from)));
@@ -194,7 +200,8 @@ Session::Session(DaemonConfig config, std::vector<std::unique_ptr<DeviceSource>>
       sources_(std::move(sources)),
       tracker_(std::move(tracker)),
       publishers_(std::move(publishers)),
-      calibration_from_(std::move(calibration_from)) {
+      calibration_from_(std::move(calibration_from)),
+      offline_(sources_.size() == 1 && sources_[0]->replays_to_end()) {
   local_.calibrated = calibrated;
   shared_ = local_;
 }
@@ -204,11 +211,14 @@ Session::~Session() { (void)stop(); }
 void Session::start() {
   if (thread_.joinable()) return;
   local_.started_ns = monotonic_now();
-  context_.started_ns = local_.started_ns;
+  // VMC's /VMC/Ext/T counts from the daemon's first session: a reload does not restart it.
+  static const TimeNs first_start = local_.started_ns;
+  context_.started_ns = first_start;
   context_.calibrated = local_.calibrated;
   context_.skeleton = &tracker_.skeleton();
-  const bool offline = sources_.size() == 1 && sources_[0]->replays_to_end();
+  const bool offline = offline_;
   context_.offline = offline;
+  context_.stopping = &stop_;
   thread_ = std::thread([this, offline] {
     pthread_setname_np(pthread_self(), "sb-pipeline");
     if (!offline) {
@@ -269,16 +279,19 @@ void Session::run_real_time() {
 
 void Session::run_offline() {
   // replay_offline polls at recording time; the calibration clock runs on it too.
-  const auto replayed = replay_offline(tracker_, *sources_[0], [this](const TrackerTick& tick) {
-    on_tick(tick, 0);
-    step_calibration(tick.devices.t_ns);
-    ++local_.heartbeat;
-    if (local_.ticks % 64 == 0) share(monotonic_now());
-  });
+  const auto replayed = replay_offline(
+      tracker_, *sources_[0],
+      [this](const TrackerTick& tick) {
+        on_tick(tick, 0);
+        step_calibration(tick.devices.t_ns);
+        ++local_.heartbeat;
+        if (local_.ticks % 64 == 0) share(monotonic_now());
+      },
+      &stop_);
   (void)replayed;  // Session::create refuses what replay_offline would refuse
-  local_.finished = true;
+  local_.finished = !stop_.load(std::memory_order_acquire);
   share(monotonic_now());
-  finished_.store(true, std::memory_order_release);
+  finished_.store(local_.finished, std::memory_order_release);
 }
 
 void Session::on_tick(const TrackerTick& tick, TimeNs ready_after) noexcept {

@@ -114,6 +114,7 @@ class Session {
   BodyTracker tracker_;
   std::vector<std::unique_ptr<Publisher>> publishers_;
   std::string calibration_from_;
+  bool offline_;  // one recording played as fast as possible: run_offline
 
   // Pipeline thread's own.
   SessionSnapshot local_;

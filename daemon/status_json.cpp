@@ -7,7 +7,7 @@
 namespace sparsebody {
 
 nlohmann::json status_json(const Session& session, const SessionSnapshot& s,
-                           const std::string& calibration_message) {
+                           const CalibrationOutcome& calibration) {
   using nlohmann::json;
   const double uptime = ns_to_seconds(s.updated_ns - s.started_ns);
   json devices = json::array();
@@ -37,7 +37,7 @@ nlohmann::json status_json(const Session& session, const SessionSnapshot& s,
     const PublisherStats st = p->stats();
     json entry = {{"kind", p->kind()}, {"target", p->target()}, {"ticks", st.ticks},
                   {"dropped", st.dropped}};
-    if (p->kind() != "bvh") {
+    if (p->networked()) {
       entry["datagrams"] = st.send.datagrams;
       entry["bytes"] = st.send.bytes;
       entry["send_failures"] = {{"refused", st.send.refused},
@@ -79,7 +79,8 @@ nlohmann::json status_json(const Session& session, const SessionSnapshot& s,
         {"headset_height_m", s.headset_height_m},
         {"controller_span_m", s.controller_span_m},
         {"span_measured", s.span_measured},
-        {"message", calibration_message}}},
+        {"result", calibration.result},
+        {"message", calibration.message}}},
       {"publishers", publishers},
       {"finished", s.finished},
   };

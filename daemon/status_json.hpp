@@ -7,9 +7,14 @@
 
 namespace sparsebody {
 
-// `calibration_message`: what became of the newest live calibration ("" before one).
+// What became of the newest live calibration, once the daemon has dealt with its result.
+struct CalibrationOutcome {
+  std::string result;   // "" (none yet, or still running), "applied", "not_saved", "failed"
+  std::string message;  // where it was saved, or why not
+};
+
 nlohmann::json status_json(const Session& session, const SessionSnapshot& s,
-                           const std::string& calibration_message = "");
+                           const CalibrationOutcome& calibration = {});
 
 // The same for a person: a few lines, what a user checks first (is each device seen, is
 // the output going out) at the top.

@@ -2,6 +2,7 @@
 
 #include <sys/socket.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/local/stream_protocol.hpp>
@@ -97,6 +98,14 @@ Result<std::unique_ptr<StatusServer>> StatusServer::start(const std::string& pat
   if (fs)
     return Error{"status socket " + path + ": cannot create its folder: " + fs.message() +
                  "; set [daemon] status_socket to a writable place"};
+  // In a shared folder (the /tmp fallback) another user could have made it first, to own
+  // our socket: the folder must be a real directory of ours or root's.
+  struct stat st {};
+  if (!folder.empty() &&
+      (::lstat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
+       (st.st_uid != ::geteuid() && st.st_uid != 0)))
+    return Error{"status socket " + path + ": its folder " + folder.string() +
+                 " is not a directory owned by this user; remove it or set [daemon] status_socket"};
   // A socket file left by a daemon that did not stop cleanly; a live one answers.
   if (std::filesystem::is_socket(path, fs)) {
     if (query_status(path, "status")) {

@@ -42,7 +42,8 @@ class BvhRecorder final : public Publisher {
     r.frame.local_rotations = tick.body.local_rotations;
     r.skeleton = *context.skeleton;
     bool queued = queue_.push(r);
-    while (!queued && context.offline) {
+    while (!queued && context.offline &&
+           !(context.stopping && context.stopping->load(std::memory_order_relaxed))) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
       queued = queue_.push(r);
     }
@@ -65,7 +66,12 @@ class BvhRecorder final : public Publisher {
     if (writer_.joinable()) writer_.join();
     while (drain() > 0) {
     }
-    if (!header_written_) write_header(Skeleton::standard());  // no tick: an empty take
+    if (frames_ == 0) {  // nothing recorded (stopped at once, or a start that failed)
+      std::fclose(file_);
+      file_ = nullptr;
+      std::remove(options_.path.c_str());
+      return status_;
+    }
     if (std::fseek(file_, count_offset_, SEEK_SET) != 0 ||
         std::fprintf(file_, "%-*llu", kCountWidth, static_cast<unsigned long long>(frames_)) < 0)
       fail("cannot write the frame count");

@@ -6,7 +6,7 @@
 // 30 Hz; a full queue drops the tick and counts it); a writer thread of the recorder's own
 // formats and writes the lines, so a slow disk never holds a tick. The file is valid as it
 // grows except for its frame count, which close() writes (and a recorder killed before
-// close leaves as 0).
+// close leaves as 0). A recorder closed before any tick removes its file.
 #pragma once
 
 #include <memory>

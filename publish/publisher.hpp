@@ -6,6 +6,7 @@
 // block, allocate or throw. stats() is read from other threads.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -24,6 +25,8 @@ struct PublishContext {
   // A recording played as fast as possible: nobody waits on the ticks, so a publisher that
   // queues (the BVH recorder) waits for room instead of dropping.
   bool offline = false;
+  // Set when the session is stopping: a publisher waiting for room gives up.
+  const std::atomic<bool>* stopping = nullptr;
 };
 
 struct PublisherStats {
@@ -39,6 +42,8 @@ class Publisher {
   virtual const std::string& target() const = 0;  // "127.0.0.1:39539" or a file
   virtual void publish(const TrackerTick& tick, const PublishContext& context) noexcept = 0;
   virtual PublisherStats stats() const noexcept = 0;
+  // Sends datagrams (stats().send is meaningful), as opposed to writing a file.
+  virtual bool networked() const { return false; }
   // Finishes what was published (a recorder completes its file); off the pipeline thread.
   virtual Status close() { return Ok{}; }
 };

@@ -17,6 +17,7 @@ class UdpPublisher : public Publisher {
  public:
   const std::string& target() const override { return sender_->target(); }
   PublisherStats stats() const noexcept override;
+  bool networked() const override { return true; }
 
  protected:
   UdpPublisher(std::unique_ptr<UdpSender> sender, std::size_t max_datagram_bytes);

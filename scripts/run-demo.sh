@@ -25,7 +25,8 @@ See the body arrive:
   a terminal oscdump 39539        (VMC bundles: /VMC/Ext/Bone/Pos "Hips" ...)
              oscdump 9100         (plain OSC: /sparsebody/frame, /sparsebody/joint/<name>)
              ./build/release/cli/sparsebody status
-Stop with Ctrl-C.
+A receiver on another PC (VSeeFace and Warudo are Windows apps): set host = "<its address>"
+in scripts/run-demo.toml. Stop with Ctrl-C.
 
 HOW
 exec ./build/release/daemon/sparsebodyd --config scripts/run-demo.toml

@@ -18,7 +18,7 @@ bool covered(const BodyTracker& tracker, TimeNs t) {
 }  // namespace
 
 Result<OfflineSummary> replay_offline(BodyTracker& tracker, DeviceSource& source,
-                                      const TickSink& on_tick) {
+                                      const TickSink& on_tick, const std::atomic<bool>* stop) {
   if (tracker.align_config().policy != LatePolicy::wait)
     return Error{"the offline rule needs a tracker with the wait policy"};
   if (!source.replays_to_end())
@@ -35,7 +35,7 @@ Result<OfflineSummary> replay_offline(BodyTracker& tracker, DeviceSource& source
   };
   std::array<DeviceSample, 256> batch;
   TrackerTick tick;
-  while (!source.finished()) {
+  while (!source.finished() && !(stop && stop->load(std::memory_order_relaxed))) {
     const std::size_t n = source.read(kEndOfTime, batch);
     if (n == 0) break;
     for (std::size_t i = 0; i < n; ++i) {

@@ -8,6 +8,7 @@
 // segments' covered ticks.
 #pragma once
 
+#include <atomic>
 #include <functional>
 
 #include "tracker/body_tracker.hpp"
@@ -22,9 +23,11 @@ struct OfflineSummary {
 using TickSink = std::function<void(const TrackerTick&)>;
 
 // An Error, before anything runs, for a tracker whose policy is not `wait` or a source that
-// does not replay to its end as fast as possible (DeviceSource::replays_to_end).
+// does not replay to its end as fast as possible (DeviceSource::replays_to_end). `stop`, if
+// given, ends the replay early (within one batch of samples) once it is true.
 Result<OfflineSummary> replay_offline(BodyTracker& tracker, DeviceSource& source,
-                                      const TickSink& on_tick);
+                                      const TickSink& on_tick,
+                                      const std::atomic<bool>* stop = nullptr);
 
 // A finite source replayed through a tracker without a model at `rate_hz`, then calibrated
 // on its ticks (what `calibrate` and `replay --log` measure the user from).

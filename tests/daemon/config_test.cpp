@@ -77,12 +77,18 @@ TEST(DaemonConfig, ExampleRunsTheDemo) {
 TEST(DaemonConfig, ExampleCommentedOutExamplesAreValid) {
   auto text = read_text_file(kExample);
   ASSERT_TRUE(text.ok());
-  const DaemonConfig c = parsed(uncommented(text.value()), kExample);
+  // The example's device-log source replaces its demo source: drop the demo's table.
+  std::string all = uncommented(text.value());
+  const auto first = all.find("\n[[source]]\n");
+  const auto second = all.find("\n[[source]]\n", first + 1);
+  ASSERT_NE(second, std::string::npos);
+  all.erase(first, second - first);
+  const DaemonConfig c = parsed(all, kExample);
   const fs::path dir = fs::path(kExample).parent_path().lexically_normal();
-  ASSERT_EQ(c.sources.size(), 2u);
-  EXPECT_EQ(c.sources[1].kind, SourceConfig::Kind::device_log);
-  EXPECT_EQ(c.sources[1].path, (dir / "recordings/session.csv").string());
-  EXPECT_FALSE(c.sources[1].loop);
+  ASSERT_EQ(c.sources.size(), 1u);
+  EXPECT_EQ(c.sources[0].kind, SourceConfig::Kind::device_log);
+  EXPECT_EQ(c.sources[0].path, (dir / "recordings/session.csv").string());
+  EXPECT_FALSE(c.sources[0].loop);
   ASSERT_EQ(c.publishers.size(), 4u);
   EXPECT_EQ(c.publishers[2].kind, PublisherConfig::Kind::vrchat);
   EXPECT_EQ(c.publishers[2].port, 9000);
@@ -172,14 +178,6 @@ path = "/data/take.bvh"
 pace = "real-time"
 loop = false
 seed = 0
-[[source]]
-kind = "demo"
-seconds = 2.5
-seed = 18446744
-[[source]]
-kind = "device-log"
-path = "/data/log.csv"
-pace = "real-time"
 [[publish]]
 kind = "vrchat"
 host = "::1"
@@ -196,15 +194,17 @@ max_datagram_bytes = 65507
   EXPECT_EQ(c.model, "lstm");
   EXPECT_EQ(c.embedding_cadence, 60);
   EXPECT_EQ(c.log_level, "trace");
-  ASSERT_EQ(c.sources.size(), 3u);
+  ASSERT_EQ(c.sources.size(), 1u);
   EXPECT_EQ(c.sources[0].kind, SourceConfig::Kind::bvh);
   EXPECT_EQ(c.sources[0].path, "/data/take.bvh");
   EXPECT_FALSE(c.sources[0].loop);
   EXPECT_EQ(c.sources[0].seed, 0u);
-  EXPECT_EQ(c.sources[1].demo_seconds, 2.5);
-  EXPECT_EQ(c.sources[1].seed, 18446744u);
-  EXPECT_EQ(c.sources[2].pace, SourceConfig::Pace::real_time);
-  EXPECT_TRUE(c.sources[2].loop);
+  const DaemonConfig demo = parsed("[[source]]\nkind = \"demo\"\nseconds = 2.5\nseed = 18446744\n");
+  EXPECT_EQ(demo.sources[0].demo_seconds, 2.5);
+  EXPECT_EQ(demo.sources[0].seed, 18446744u);
+  const DaemonConfig log = parsed("[[source]]\nkind = \"device-log\"\npath = \"/data/log.csv\"\npace = \"real-time\"\n");
+  EXPECT_EQ(log.sources[0].pace, SourceConfig::Pace::real_time);
+  EXPECT_TRUE(log.sources[0].loop);
   const DaemonConfig fast = parsed("[[source]]\nkind = \"demo\"\npace = \"as-fast-as-possible\"\n");
   EXPECT_EQ(fast.sources[0].pace, SourceConfig::Pace::as_fast_as_possible);
   EXPECT_FALSE(fast.sources[0].loop) << "as fast as possible never loops";
@@ -244,7 +244,7 @@ TEST(DaemonConfig, EveryMistakeIsOneLineWithItsLineAndKey) {
       {""},
       {"[[source]]", "source[1].kind", "missing; add kind = \"device-log\", \"bvh\" or \"demo\""},
       {"path = \"a.csv\""},
-      {"[[source]]"},
+      {"[[source]]", "source[2]", "a second source; source[1] (line 13) already reports the headset"},
       {"kind = \"webcam\"", "source[2].kind", "allowed: \"device-log\", \"bvh\", \"demo\""},
       {"[[source]]", "source[3].path", "missing; a device-log source needs the log file"},
       {"kind = \"device-log\""},
@@ -438,9 +438,6 @@ status_socket = "/run//sparsebody/./status.sock"
 [[source]]
 kind = "device-log"
 path = "../logs/a.csv"
-[[source]]
-kind = "bvh"
-path = "/data/../takes/walk.bvh"
 [[publish]]
 kind = "bvh"
 path = "out/body.bvh"
@@ -450,9 +447,11 @@ path = "out/body.bvh"
   EXPECT_EQ(c.calibration_file, "/home/ada/conf/calibration.toml");
   EXPECT_EQ(c.state_directory, "/home/ada/conf/state/");
   EXPECT_EQ(c.status_socket, "/run/sparsebody/status.sock");
-  ASSERT_EQ(c.sources.size(), 2u);
+  ASSERT_EQ(c.sources.size(), 1u);
   EXPECT_EQ(c.sources[0].path, "/home/ada/logs/a.csv");
-  EXPECT_EQ(c.sources[1].path, "/takes/walk.bvh");
+  const DaemonConfig b = parsed("[[source]]\nkind = \"bvh\"\npath = \"/data/../takes/walk.bvh\"\n",
+                                "/home/ada/conf/sparsebodyd.toml");
+  EXPECT_EQ(b.sources[0].path, "/takes/walk.bvh");
   ASSERT_EQ(c.publishers.size(), 1u);
   EXPECT_EQ(c.publishers[0].path, "/home/ada/conf/out/body.bvh");
 

@@ -313,6 +313,28 @@ TEST(Daemon, SighupWithABadConfigKeepsRunningAndSigtermStopsWithinASecond) {
   EXPECT_FALSE(std::filesystem::exists(d.socket)) << "the status socket was left behind";
 }
 
+TEST(Daemon, SigtermStopsARecordingPlayedAsFastAsPossibleAndCompletesItsFile) {
+  testing::TempDir dir;
+  const auto bvh = dir.path() / "long.bvh";
+  Daemon d(dir, daemon_section(dir) +
+                    "[[source]]\nkind = \"demo\"\nseconds = 600\npace = \"as-fast-as-possible\"\n"
+                    "[[publish]]\nkind = \"bvh\"\npath = \"" + bvh.string() + "\"\n");
+  ASSERT_TRUE(testing::eventually([&] { return std::filesystem::exists(bvh); }, 10s)) << read(d.log);
+  std::this_thread::sleep_for(200ms);
+  ASSERT_TRUE(d.process->running()) << "600 s of demo should take longer than this to record";
+  const auto t0 = std::chrono::steady_clock::now();
+  d.process->signal(SIGTERM);
+  const auto rc = d.process->wait(5s);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  ASSERT_TRUE(rc.has_value());
+  EXPECT_EQ(*rc, 0) << read(d.log);
+  EXPECT_LT(took, 1s) << std::chrono::duration<double>(took).count() << " s";
+  auto back = load_canonical_motion(bvh.string());
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_GT(back.value().motion.frames.size(), 0u);
+  EXPECT_LT(back.value().motion.frames.size(), 600u * 30u);
+}
+
 TEST(Daemon, PublishingToAClosedPortIsLoggedAndSurvived) {
   testing::TempDir dir;
   const std::uint16_t closed = free_udp_port();
@@ -340,7 +362,7 @@ TEST(Daemon, CheckConfigPrintsEveryMistakeOnALineOfItsOwn) {
   write(bad,
         "[model]\nname = \"sparsbody\"\n"        // 2: unknown model
         "[[source]]\nkind = \"webcam\"\n"        // 4: unknown kind
-        "[[source]]\nkind = \"demo\"\nseconds = 1\n"  // 7: out of range
+        "[[source]]\nkind = \"demo\"\nseconds = 1\n"  // 5: a second source; 7: out of range
         "[[publish]]\nkind = \"vmc\"\nport = \"x\"\n"  // 10: wrong type
         "[[publish]]\nkind = \"vrchat\"\ntrackers = [\"hips\"]\n"  // 13: unknown joint
         "[[publish]]\nkind = \"osc\"\ncolour = 1\n");  // 16: unknown key
@@ -355,7 +377,7 @@ TEST(Daemon, CheckConfigPrintsEveryMistakeOnALineOfItsOwn) {
     ASSERT_EQ(line.rfind(bad.string() + ":", 0), 0u) << line;
     at.push_back(std::stoi(line.substr(bad.string().size() + 1)));
   }
-  EXPECT_EQ(at, (std::vector<int>{2, 4, 7, 10, 13, 16})) << err;
+  EXPECT_EQ(at, (std::vector<int>{2, 4, 5, 7, 10, 13, 16})) << err;
 
   const auto good = dir.path() / "good.toml";
   write(good, "[[source]]\nkind = \"demo\"\n");
@@ -440,6 +462,9 @@ TEST(Daemon, CalibratesLiveSavesItAndUsesItAtTheNextStart) {
 }
 
 TEST(Daemon, StaysUnder64MegabytesResident) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory is not the daemon's";
+#endif
   testing::TempDir dir;
   Dump vmc(dir.path(), "vmc");
   Daemon d(dir, daemon_section(dir) + "[[source]]\nkind = \"demo\"\n[[publish]]\nkind = \"vmc\"\nport = " +

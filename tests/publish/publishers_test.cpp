@@ -338,14 +338,19 @@ TEST(BvhRecorder, KeepsAnExistingRecordingUnlessToldToOverwrite) {
   auto next = create_bvh_recorder({path, false, LengthUnit::centimetres, 30.0});
   ASSERT_TRUE(next);
   EXPECT_EQ(next.value()->target(), (dir.path() / "body-3.bvh").string());
+  const Skeleton s = Skeleton::standard();
+  kept.value()->publish(tick_of(s, MotionFrame{}), PublishContext{&s, false, 0});
   ASSERT_TRUE(kept.value()->close());
-  ASSERT_TRUE(next.value()->close());
+  ASSERT_TRUE(next.value()->close());  // nothing recorded: its file goes
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "body-2.bvh"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "body-3.bvh"));
   EXPECT_EQ(read_text_file(path).value(), "an earlier take");
   auto replaced = create_bvh_recorder({path, true, LengthUnit::centimetres, 30.0});
   ASSERT_TRUE(replaced);
   EXPECT_EQ(replaced.value()->target(), path);
+  replaced.value()->publish(tick_of(s, MotionFrame{}), PublishContext{&s, false, 0});
   ASSERT_TRUE(replaced.value()->close());
-  EXPECT_NE(read_text_file(path).value(), "an earlier take");
+  EXPECT_EQ(read_text_file(path).value().rfind("HIERARCHY", 0), 0u);
 }
 
 TEST(BvhRecorder, AnUnwritableFileIsAClearError) {

@@ -37,11 +37,29 @@ inline bool decode_osc_message(const std::byte* data, std::size_t size, OscMessa
   for (std::size_t k = 0; k < out.types.size(); ++k) {
     OscArg a;
     a.type = out.types[k];
+    // liblo's arguments point into the message, 4-byte aligned, while its lo_arg union is
+    // 8-byte aligned: copy the bytes out instead of reading through the union.
+    const void* raw = argv[k];
     switch (a.type) {
-      case 'i': a.i = argv[k]->i; break;
-      case 'h': a.i = argv[k]->h; break;
-      case 'f': a.f = argv[k]->f; break;
-      case 's': a.s = &argv[k]->s; break;
+      case 'i': {
+        std::int32_t v;
+        std::memcpy(&v, raw, sizeof v);
+        a.i = v;
+        break;
+      }
+      case 'h': {
+        std::int64_t v;
+        std::memcpy(&v, raw, sizeof v);
+        a.i = v;
+        break;
+      }
+      case 'f': {
+        float v;
+        std::memcpy(&v, raw, sizeof v);
+        a.f = v;
+        break;
+      }
+      case 's': a.s = static_cast<const char*>(raw); break;
       default: break;
     }
     out.args.push_back(a);
