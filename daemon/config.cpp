@@ -429,11 +429,12 @@ constexpr std::array<KeyRule, 6> kSourceKeys = {{
     {"seed", bit(SK::bvh) | bit(SK::demo)},
     {"seconds", bit(SK::demo)},
 }};
-constexpr std::array<KeyRule, 8> kPublishKeys = {{
+constexpr std::array<KeyRule, 9> kPublishKeys = {{
     {"kind"},
     {"host", kNetwork},
     {"port", kNetwork},
     {"max_datagram_bytes", bit(PK::vmc) | bit(PK::osc)},
+    {"optional_bones", bit(PK::vmc)},
     {"trackers", bit(PK::vrchat)},
     {"head_position", bit(PK::vrchat)},
     {"head_rotation", bit(PK::vrchat)},
@@ -642,6 +643,7 @@ ReadPublisher read_publisher(Reader& r) {
     p.max_datagram_bytes = static_cast<std::size_t>(*bytes);
   if (kind == PK::vrchat) read_trackers(r, p);
   if (const auto b = r.boolean("head_position")) p.head_position = *b;
+  if (const auto b = r.boolean("optional_bones")) p.optional_bones = *b;
   if (const auto b = r.boolean("head_rotation")) p.head_rotation = *b;
   if (auto path = r.path("path")) {
     p.path = std::move(*path);

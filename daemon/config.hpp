@@ -62,6 +62,7 @@ struct PublisherConfig {
   // Default (SlimeVR's map): pelvis, left_ankle, right_ankle, left_knee, right_knee,
   // spine3, left_elbow, right_elbow: default_vrchat_trackers(), filled in for vrchat only.
   std::vector<Joint> trackers;
+  bool optional_bones = true;  // vmc: send UpperChest and Left/RightShoulder (publish/vmc_publisher.hpp)
   bool head_position = true;   // vrchat: /tracking/trackers/head/position every tick
   bool head_rotation = false;  // vrchat: yaw-only /tracking/trackers/head/rotation
   std::string path;            // bvh: output file, resolved against the config's folder

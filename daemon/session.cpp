@@ -79,7 +79,7 @@ Result<std::unique_ptr<DeviceSource>> make_source(const SourceConfig& s) {
 Result<std::unique_ptr<Publisher>> make_publisher(const PublisherConfig& p, double rate_hz) {
   switch (p.kind) {
     case PublisherConfig::Kind::vmc:
-      return create_vmc_publisher({p.host, p.port, p.max_datagram_bytes});
+      return create_vmc_publisher({p.host, p.port, p.max_datagram_bytes, p.optional_bones});
     case PublisherConfig::Kind::osc:
       return create_osc_publisher({p.host, p.port, p.max_datagram_bytes});
     case PublisherConfig::Kind::vrchat:

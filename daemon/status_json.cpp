@@ -99,9 +99,9 @@ std::string format_status(const nlohmann::json& j) {
   for (const auto& d : j["devices"]) {
     std::string from;
     for (const auto& s : d["from"])
-      from += fmt::format("{} {:.1f} Hz, {} dropped; ", s.value("source", ""),
+      from += fmt::format("; {} {:.1f} Hz, {} dropped", s.value("source", ""),
                           s.value("rate_hz", 0.0), s.value("dropped", 0));
-    fmt::format_to(it, "{:<12} {} accepted, {} rejected, lost {} times; {}\n",
+    fmt::format_to(it, "{:<12} {} accepted, {} rejected, lost {} times{}\n",
                    d.value("role", "") + ":", d.value("accepted", 0), d.value("rejected", 0),
                    d.value("lost_events", 0), from);
   }
@@ -112,8 +112,11 @@ std::string format_status(const nlohmann::json& j) {
                  l["compute"].value("p50_ms", 0.0), l["compute"].value("p99_ms", 0.0),
                  l.value("realtime_priority", false) ? "; real-time priority" : "; normal priority");
   const auto& c = j["calibration"];
-  fmt::format_to(it, "calibration: {} ({}), {}", c.value("calibrated", false) ? "calibrated" : "standard skeleton",
-                 c.value("skeleton_from", ""), c.value("phase", ""));
+  if (c.value("calibrated", false))
+    fmt::format_to(it, "calibration: calibrated (from {}), {}", c.value("skeleton_from", ""),
+                   c.value("phase", ""));
+  else
+    fmt::format_to(it, "calibration: {}, {}", c.value("skeleton_from", ""), c.value("phase", ""));
   if (c.value("phase_left_s", 0.0) > 0) fmt::format_to(it, ", {:.1f} s left", c.value("phase_left_s", 0.0));
   out += "\n";
   for (const auto& p : j["publishers"]) {

@@ -11,8 +11,18 @@ namespace {
 
 class VmcPublisher final : public UdpPublisher {
  public:
-  VmcPublisher(std::unique_ptr<UdpSender> sender, std::size_t max_bytes)
-      : UdpPublisher(std::move(sender), max_bytes) {}
+  VmcPublisher(std::unique_ptr<UdpSender> sender, const VmcOptions& o)
+      : UdpPublisher(std::move(sender), o.max_datagram_bytes) {
+    sent_.fill(true);
+    if (!o.optional_bones)
+      for (Joint j : {Joint::spine3, Joint::left_collar, Joint::right_collar}) sent_[index(j)] = false;
+    // Each bone's parent in the avatar: its nearest ancestor that is sent.
+    for (std::size_t j = 1; j < kJointCount; ++j) {
+      int p = kJointParents[j];
+      while (!sent_[static_cast<std::size_t>(p)]) p = kJointParents[static_cast<std::size_t>(p)];
+      avatar_parent_[j] = static_cast<std::size_t>(p);
+    }
+  }
   std::string_view kind() const override { return "vmc"; }
 
   void publish(const TrackerTick& tick, const PublishContext& context) noexcept override {
@@ -23,15 +33,20 @@ class VmcPublisher final : public UdpPublisher {
             .i(tick.body.valid ? 1 : 0));
     add(message("/VMC/Ext/T", "f").f(static_cast<float>(ns_to_seconds(tick.due_ns - context.started_ns))));
     add(pose("/VMC/Ext/Root/Pos", "root", Vec3::Zero(), Quat::Identity()));
-    // The pelvis has no correction: Hips is its world pose.
+    // The avatar's bone frames in the world (publish/humanoid_rest.hpp): A_j = W_j * C_j.
+    // With every bone sent, A_parent^-1 * A_j is C_parent^-1 * R_j * C_j.
     humanoid_rest_corrections(*context.skeleton, corrections_);
-    const Pose& hips = tick.body.world[0];
-    add(pose("/VMC/Ext/Bone/Pos", kHumanoidBoneNames[0], to_unity(hips.position),
-             to_unity(hips.orientation)));
+    const JointPoses& world = tick.body.world;
+    for (std::size_t j = 0; j < kJointCount; ++j) avatar_[j] = world[j].orientation * corrections_[j];
+    // The pelvis has no correction: Hips is its world pose.
+    add(pose("/VMC/Ext/Bone/Pos", kHumanoidBoneNames[0], to_unity(world[0].position),
+             to_unity(avatar_[0])));
     for (std::size_t j = 1; j < kJointCount; ++j) {
-      const Quat parent = corrections_[static_cast<std::size_t>(kJointParents[j])].conjugate();
-      const Quat local = parent * tick.body.local_rotations[j] * corrections_[j];
-      const Vec3 offset = parent * context.skeleton->offsets[j];
+      if (!sent_[j]) continue;
+      const std::size_t p = avatar_parent_[j];
+      const Quat to_parent = avatar_[p].conjugate();
+      const Quat local = to_parent * avatar_[j];
+      const Vec3 offset = to_parent * Vec3(world[j].position - world[p].position);
       add(pose("/VMC/Ext/Bone/Pos", kHumanoidBoneNames[j], to_unity(offset), to_unity(local)));
     }
     end_tick();
@@ -54,6 +69,9 @@ class VmcPublisher final : public UdpPublisher {
   }
 
   RestCorrections corrections_;
+  std::array<Quat, kJointCount> avatar_;
+  std::array<bool, kJointCount> sent_{};
+  std::array<std::size_t, kJointCount> avatar_parent_{};
 };
 
 }  // namespace
@@ -62,7 +80,7 @@ Result<std::unique_ptr<Publisher>> create_vmc_publisher(const VmcOptions& option
   auto sender = open_udp_target("vmc", options.host, options.port, options.max_datagram_bytes);
   if (!sender) return sender.error();
   return std::unique_ptr<Publisher>(
-      new VmcPublisher(std::move(sender.value()), options.max_datagram_bytes));
+      new VmcPublisher(std::move(sender.value()), options));
 }
 
 }  // namespace sparsebody

@@ -28,6 +28,11 @@ struct VmcOptions {
   std::string host = "127.0.0.1";
   std::uint16_t port = kVmcDefaultPort;
   std::size_t max_datagram_bytes = 1500;  // [512, 65507]
+  // UpperChest and the two Shoulder (collar) bones are optional in a Unity humanoid and in
+  // VRM0, and receivers skip bones the avatar lacks. false: they are not sent, and the
+  // bones below them carry their rotation, relative to the nearest bone that is sent (for
+  // avatars without them; on an avatar that has them they then stay at rest).
+  bool optional_bones = true;
 };
 
 Result<std::unique_ptr<Publisher>> create_vmc_publisher(const VmcOptions& options);

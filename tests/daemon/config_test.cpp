@@ -105,7 +105,7 @@ TEST(DaemonConfig, ExampleDocumentsEveryKey) {
   for (const char* key :
        {"name", "embedding_cadence", "late_policy", "max_extrapolation_ms", "file", "state_directory", "status_socket", "log_level",
         "kind", "path", "pace", "loop", "seed", "seconds", "host", "port",
-        "max_datagram_bytes", "trackers", "head_position", "head_rotation"}) {
+        "max_datagram_bytes", "optional_bones", "trackers", "head_position", "head_rotation"}) {
     const std::string lines = "\n" + text.value();
     const std::string k(key);
     EXPECT_NE(lines.find("\n# " + k + ":"), std::string::npos) << key << " is not explained";
@@ -370,6 +370,15 @@ TEST(DaemonConfig, ANetworkPublisherNeedsARealTimeSource) {
                      "[[publish]]\nkind = \"vmc\"\n[[publish]]\nkind = \"bvh\"\npath = \"b.bvh\"\n"),
             kFile + ":4: publish[1]: a vmc receiver cannot keep up with source[1] (line 1) played as "
                     "fast as possible; set its pace = \"real-time\", or record it with kind = \"bvh\"");
+}
+
+TEST(DaemonConfig, VmcOptionalBones) {
+  const std::string base = "[[source]]\nkind = \"demo\"\n";
+  EXPECT_TRUE(parsed(base + "[[publish]]\nkind = \"vmc\"\n").publishers[0].optional_bones);
+  EXPECT_FALSE(parsed(base + "[[publish]]\nkind = \"vmc\"\noptional_bones = false\n").publishers[0].optional_bones);
+  EXPECT_NE(error_of(base + "[[publish]]\nkind = \"osc\"\noptional_bones = false\n")
+                .find(":5: publish[1].optional_bones: an osc publisher takes no optional_bones"),
+            std::string::npos);
 }
 
 TEST(DaemonConfig, Alignment) {

@@ -67,15 +67,19 @@ struct Avatar {
   std::array<Vec3, kJointCount> position;  // world
 };
 
+// Bones not sent are skipped: a bone's parent is then its nearest ancestor that was sent.
 Avatar pose_avatar(const std::vector<OscMessage>& all) {
   Avatar a;
+  std::array<bool, kJointCount> sent{};
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const OscMessage* m = find(all, "/VMC/Ext/Bone/Pos", kHumanoidBoneNames[j]);
-    EXPECT_NE(m, nullptr) << kHumanoidBoneNames[j];
-    if (!m) return a;
+    sent[j] = m != nullptr;
+    if (!m) continue;
     const Vec3 p(m->args[1].f, m->args[2].f, m->args[3].f);
     const Quat q(m->args[7].f, m->args[4].f, m->args[5].f, m->args[6].f);  // sent x y z w
-    const int parent = kJointParents[j];
+    int parent = kJointParents[j];
+    while (parent >= 0 && !sent[static_cast<std::size_t>(parent)])
+      parent = kJointParents[static_cast<std::size_t>(parent)];
     if (parent < 0) {
       a.rotation[j] = q;
       a.position[j] = p;
@@ -88,9 +92,10 @@ Avatar pose_avatar(const std::vector<OscMessage>& all) {
   return a;
 }
 
-std::vector<OscMessage> send_vmc(const TrackerTick& tick, const Skeleton& s, bool calibrated) {
+std::vector<OscMessage> send_vmc(const TrackerTick& tick, const Skeleton& s, bool calibrated,
+                                 bool optional_bones = true) {
   testing::UdpReceiver rx;
-  auto p = create_vmc_publisher({"127.0.0.1", rx.port(), 1500});
+  auto p = create_vmc_publisher({"127.0.0.1", rx.port(), 1500, optional_bones});
   EXPECT_TRUE(p) << p.error().message;
   p.value()->publish(tick, PublishContext{&s, calibrated, 4'000'000'000});
   EXPECT_EQ(p.value()->stats().send.datagrams, 2u);
@@ -192,6 +197,30 @@ TEST(VmcPublisher, TheAvatarsBonesPointWhereTheBodysDo) {
   // The raised left arm: the avatar's left upper arm (-X at rest in Unity) points up.
   const Vec3 arm = a.rotation[index(Joint::left_shoulder)] * Vec3(-1, 0, 0);
   EXPECT_GT(arm.y(), 0.99);
+}
+
+// For avatars without UpperChest and Shoulder bones: the others carry their rotation, so the
+// avatar still has every sent joint where the body has it, each bone turned as before.
+TEST(VmcPublisher, WithoutTheOptionalBonesTheOthersCarryTheirRotation) {
+  const Skeleton s = Skeleton::standard();
+  MotionFrame f = make_demo_motion(4.0, 30.0).frames[50];
+  f.local_rotations[index(Joint::spine3)] = Quat(Eigen::AngleAxisd(0.4, Vec3::UnitX()));
+  f.local_rotations[index(Joint::left_collar)] = Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
+  const TrackerTick tick = tick_of(s, f);
+  const auto full = send_vmc(tick, s, false, true);
+  const auto reduced = send_vmc(tick, s, false, false);
+  for (const char* b : {"UpperChest", "LeftShoulder", "RightShoulder"}) {
+    EXPECT_NE(find(full, "/VMC/Ext/Bone/Pos", b), nullptr) << b;
+    EXPECT_EQ(find(reduced, "/VMC/Ext/Bone/Pos", b), nullptr) << b;
+  }
+  const Avatar a = pose_avatar(full);
+  const Avatar r = pose_avatar(reduced);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (j == index(Joint::spine3) || j == index(Joint::left_collar) || j == index(Joint::right_collar))
+      continue;
+    EXPECT_LT((r.position[j] - to_unity(tick.body.world[j].position)).norm(), 2e-5) << kJointNames[j];
+    EXPECT_LT(r.rotation[j].angularDistance(a.rotation[j]), 1e-5) << kJointNames[j];
+  }
 }
 
 TEST(VrchatPublisher, SendsSlimeVrsTrackerMapAndTheHead) {
