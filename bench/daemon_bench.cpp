@@ -9,12 +9,10 @@
 //     with no publisher, as multiples of real time;
 //  3. this process's peak resident memory.
 //   daemon_bench [seconds of real-time run, default 20]
-#include <arpa/inet.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/uio.h>
 #include <time.h>
-#include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -30,6 +28,7 @@
 #include <vector>
 
 #include "daemon/session.hpp"
+#include "tests/support/udp_receiver.hpp"
 
 namespace sparsebody {
 namespace {
@@ -41,14 +40,8 @@ namespace {
 class FrameReceiver {
  public:
   FrameReceiver() {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t n = sizeof a;
-    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n);
-    port_ = ntohs(a.sin_port);
+    fd_ = socket_.fd();
+    port_ = socket_.port();
     timeval tv{0, 100000};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
     // The kernel stamps each datagram as it reaches the socket: the time it was out,
@@ -64,7 +57,6 @@ class FrameReceiver {
   ~FrameReceiver() {
     stop_ = true;
     if (thread_.joinable()) thread_.join();
-    ::close(fd_);
   }
   std::uint16_t port() const { return port_; }
   std::map<std::uint64_t, TimeNs> arrivals() {
@@ -106,6 +98,7 @@ class FrameReceiver {
       if (has_current_) arrivals_[current_] = at;
     }
   }
+  testing::UdpReceiver socket_;
   int fd_ = -1;
   std::uint16_t port_ = 0;
   std::atomic<bool> stop_{false};

@@ -177,6 +177,17 @@ struct Daemon {
   std::unique_ptr<Process> process;
 };
 
+// SIGTERM: exit status 0 within 1 s (what the issue asks of the daemon, with room).
+void expect_sigterm_stops_within_a_second(Daemon& d) {
+  const auto t0 = std::chrono::steady_clock::now();
+  d.process->signal(SIGTERM);
+  const auto rc = d.process->wait(5s);
+  const auto took = std::chrono::steady_clock::now() - t0;
+  ASSERT_TRUE(rc.has_value()) << "still running 5 s after SIGTERM";
+  EXPECT_EQ(*rc, 0) << read(d.log);
+  EXPECT_LT(took, 1s) << "SIGTERM took " << std::chrono::duration<double>(took).count() << " s";
+}
+
 std::string daemon_section(const testing::TempDir& dir) {
   return "[daemon]\nstatus_socket = \"" + (dir.path() / "status.sock").string() + "\"\n";
 }
@@ -303,13 +314,7 @@ TEST(Daemon, SighupWithABadConfigKeepsRunningAndSigtermStopsWithinASecond) {
       << read(d.log);
   ASSERT_TRUE(testing::eventually([&] { return status_of(d.socket)["model"].value("kind", "") == "ik"; }, 5s));
 
-  const auto t0 = std::chrono::steady_clock::now();
-  d.process->signal(SIGTERM);
-  const auto rc = d.process->wait(5s);
-  const auto took = std::chrono::steady_clock::now() - t0;
-  ASSERT_TRUE(rc.has_value());
-  EXPECT_EQ(*rc, 0) << read(d.log);
-  EXPECT_LT(took, 1s) << "SIGTERM took " << std::chrono::duration<double>(took).count() << " s";
+  expect_sigterm_stops_within_a_second(d);
   EXPECT_FALSE(std::filesystem::exists(d.socket)) << "the status socket was left behind";
 }
 
@@ -322,13 +327,7 @@ TEST(Daemon, SigtermStopsARecordingPlayedAsFastAsPossibleAndCompletesItsFile) {
   ASSERT_TRUE(testing::eventually([&] { return std::filesystem::exists(bvh); }, 10s)) << read(d.log);
   std::this_thread::sleep_for(200ms);
   ASSERT_TRUE(d.process->running()) << "600 s of demo should take longer than this to record";
-  const auto t0 = std::chrono::steady_clock::now();
-  d.process->signal(SIGTERM);
-  const auto rc = d.process->wait(5s);
-  const auto took = std::chrono::steady_clock::now() - t0;
-  ASSERT_TRUE(rc.has_value());
-  EXPECT_EQ(*rc, 0) << read(d.log);
-  EXPECT_LT(took, 1s) << std::chrono::duration<double>(took).count() << " s";
+  expect_sigterm_stops_within_a_second(d);
   auto back = load_canonical_motion(bvh.string());
   ASSERT_TRUE(back) << back.error().message;
   EXPECT_GT(back.value().motion.frames.size(), 0u);

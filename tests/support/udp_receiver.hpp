@@ -1,5 +1,5 @@
-// Test support: a UDP socket on 127.0.0.1 at a port the kernel picks, to receive what a
-// publisher sends.
+// Test and bench support: a UDP socket on 127.0.0.1 at a port the kernel picks, to receive
+// what a publisher sends.
 #pragma once
 
 #include <arpa/inet.h>
@@ -34,6 +34,7 @@ class UdpReceiver {
     fd_ = -1;
   }
   std::uint16_t port() const { return port_; }
+  int fd() const { return fd_; }  // for callers that read it their own way (the daemon bench)
 
   // The next datagram, or nothing after 2 s.
   std::optional<std::vector<std::byte>> receive() {
