@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Sets everything up and runs every test: the development build, then the same suite
-# under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Sets everything up and runs every test: the development build, then the same suite under
+# AddressSanitizer + UndefinedBehaviorSanitizer, less the Python training tests. Those run
+# in the development pass only: under the sanitizers the smoke run (Python, and the CLI's
+# dataset export, eval and replay) takes about 3.5 minutes, which would put CI over its
+# 30-minute budget on these 2-core machines.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -10,4 +13,4 @@ cmake --build --preset dev -j"$jobs"
 ctest --preset dev
 cmake --preset asan
 cmake --build --preset asan -j"$jobs"
-ctest --preset asan
+ctest --preset asan -E '^training_'
