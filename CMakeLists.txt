@@ -1,5 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
-project(sparsebody VERSION 0.1.0 LANGUAGES CXX)
+# The version's one definition is the file VERSION: the libraries, `sparsebody --version`,
+# the installed CMake package and pkg-config file, and the weight files the training code
+# exports (training/sparsebody_train/export.py) all read it.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION" SPARSEBODY_VERSION LIMIT_COUNT 1
+  REGEX "^[0-9]+\\.[0-9]+\\.[0-9]+$")
+if(NOT SPARSEBODY_VERSION)
+  message(FATAL_ERROR "VERSION: the first line must be MAJOR.MINOR.PATCH")
+endif()
+project(sparsebody VERSION ${SPARSEBODY_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +41,19 @@ target_compile_options(sparsebody_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${SPARSEBODY_WERROR}>:-Werror>)
 
+# libsparsebody (api/) is a shared library that links every stage's static library, so
+# they are all built position-independent. Nothing relies on symbol interposition, so a
+# library's calls to its own functions stay direct and inlinable, as without -fPIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
+
+# sparsebody/version.hpp, from VERSION: the library's public header, also read by the tools.
+configure_file(api/sparsebody/version.hpp.in ${PROJECT_BINARY_DIR}/generated/sparsebody/version.hpp
+  @ONLY)
+add_library(sparsebody_version INTERFACE)
+target_include_directories(sparsebody_version INTERFACE ${PROJECT_SOURCE_DIR}/api
+  ${PROJECT_BINARY_DIR}/generated)
+
 # Math is built optimised even in Debug: Eigen at -O0 makes the tests crawl.
 function(sparsebody_library name)
   add_library(${name} ${ARGN})
@@ -41,7 +62,8 @@ function(sparsebody_library name)
 endfunction()
 
 # Data flow, left to right: core <- drivers (device sources); core <- mocap; core <-
-# pipeline <- model <- tracker (the streaming seam, which reads sources) <- publish
+# pipeline <- model <- tracker (the streaming seam, which reads sources) <- api
+# (libsparsebody, the tracker for other programs); tracker <- publish
 # (outputs) <- daemon (sparsebodyd's config and wiring) <- cli. dataset
 # (training export) and eval run the tracker over simulated devices for mocap takes.
 add_subdirectory(core)
@@ -50,6 +72,7 @@ add_subdirectory(drivers)
 add_subdirectory(pipeline)
 add_subdirectory(model)
 add_subdirectory(tracker)
+add_subdirectory(api)
 add_subdirectory(publish)
 add_subdirectory(daemon)
 add_subdirectory(dataset)

@@ -9,7 +9,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 target_link_libraries(sparsebody PRIVATE sparsebody_mocap sparsebody_drv_simulated
   sparsebody_drv_device_log sparsebody_tracker sparsebody_dataset sparsebody_eval sparsebody_daemon
-  nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11 sparsebody_warnings)
+  nlohmann_json::nlohmann_json fmt::fmt CLI11::CLI11 sparsebody_version sparsebody_warnings)
 target_compile_definitions(sparsebody PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GNUInstallDirs)
 install(TARGETS sparsebody RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

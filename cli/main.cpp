@@ -2,9 +2,11 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/command.hpp"
+#include "sparsebody/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"sparsebody: full-body tracking from a VR headset and two controllers"};
+  app.set_version_flag("--version", "sparsebody " SPARSEBODY_VERSION_STRING);
   app.require_subcommand(1);
   sparsebody::cli::ExitStatus status;
   sparsebody::cli::register_sim(app, status);

@@ -19,7 +19,8 @@ int run_model_info(const std::string& name_or_path) {
   FeatureFrame x{};
   stream.push(x, Vec3(0, 1.6, 0), true, pose);
   std::cout << path << ": " << to_string(f.kind) << " model, " << model.value()->parameters()
-            << " parameters, " << f.rate_hz << " Hz, data " << f.data_hash
+            << " parameters, " << f.rate_hz << " Hz, data " << f.data_hash << ", exported by "
+            << (f.written_by.empty() ? "an unrecorded version" : "sparsebody " + f.written_by)
             << "; one tick ran, head at " << pose.world[index(Joint::head)].position.transpose()
             << "\n";
   return 0;

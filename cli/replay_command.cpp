@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <thread>
+#include <utility>
 
 #include "cli/command.hpp"
 #include "daemon/session.hpp"
@@ -19,6 +20,8 @@ struct ReplayOptions {
   std::string log;
   std::string model = "sparsebody";
   std::string out_bvh;
+  std::string out_json;
+  std::string out_csv;
   std::string out_units = "cm";
   std::uint64_t seed = 1;
   BvhInputOptions input;
@@ -31,9 +34,9 @@ struct ReplayOptions {
 Result<PublisherConfig> parse_publish_option(const std::string& text) {
   const auto eq = text.find('=');
   const auto kind = publisher_kind_from_string(text.substr(0, eq));
-  if (!kind || *kind == PublisherConfig::Kind::bvh)
-    return Error{"--publish " + text + ": give vmc, vrchat or osc, optionally =HOST:PORT (a BVH "
-                 "is --out-bvh)"};
+  if (!kind || records_to_file(*kind))
+    return Error{"--publish " + text + ": give vmc, vrchat or osc, optionally =HOST:PORT (files "
+                 "are --out-bvh, --out-json and --out-csv)"};
   PublisherConfig p;
   p.kind = *kind;
   p.port = default_port(p.kind);
@@ -77,18 +80,24 @@ int run_replay(const ReplayOptions& o) {
     if (!p) return fail("replay", p.error());
     config.publishers.push_back(p.value());
   }
-  if (o.out_bvh.empty() && config.publishers.empty())
-    return fail("replay", Error{"give --out-bvh, or --publish to send the body out"});
   const auto unit = parse_unit_option("--out-units", o.out_units);
   if (!unit) return fail("replay", unit.error());
-  if (!o.out_bvh.empty()) {
-    PublisherConfig bvh;
-    bvh.kind = PublisherConfig::Kind::bvh;
-    bvh.path = o.out_bvh;
-    bvh.overwrite = true;
-    bvh.unit = unit.value();
-    config.publishers.push_back(bvh);
+  const std::pair<PublisherConfig::Kind, const std::string*> files[] = {
+      {PublisherConfig::Kind::bvh, &o.out_bvh},
+      {PublisherConfig::Kind::json, &o.out_json},
+      {PublisherConfig::Kind::csv, &o.out_csv}};
+  for (const auto& [kind, path] : files) {
+    if (path->empty()) continue;
+    PublisherConfig file;
+    file.kind = kind;
+    file.path = *path;
+    file.overwrite = true;
+    file.unit = unit.value();
+    config.publishers.push_back(file);
   }
+  if (config.publishers.empty())
+    return fail("replay", Error{"give --out-bvh, --out-json or --out-csv to write the body, or "
+                                "--publish to send it out"});
   // A receiver cannot take a recording's datagrams in a fraction of a second.
   const bool realtime = o.realtime || !o.publish.empty();
   const Playback playback{realtime ? Playback::Pace::real_time : Playback::Pace::as_fast_as_possible,
@@ -160,13 +169,17 @@ void register_replay(CLI::App& app, ExitStatus& status) {
   auto o = std::make_shared<ReplayOptions>();
   CLI::App* cmd = app.add_subcommand(
       "replay", "Run a BVH (through simulated devices) or a device log through the model, as "
-                "the daemon does: write the body as BVH, and/or publish it");
+                "the daemon does: write the body as BVH, JSON Lines or CSV, and/or publish it");
   cmd->add_option("--bvh", o->bvh, "Source motion: simulated devices with default noise");
   cmd->add_option("--log", o->log, "Device log (CSV); the skeleton comes from calibrating on it");
   cmd->add_option("--model", o->model, "Model name or weight file")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Simulator seed (with --bvh)")->capture_default_str();
   cmd->add_option("--out-bvh", o->out_bvh, "Estimated body (canonical skeleton, input's world frame)");
-  cmd->add_option("--out-units", o->out_units, "Length unit of the output BVH")->capture_default_str();
+  cmd->add_option("--out-json", o->out_json,
+                  "Every tick as JSON Lines: time, validity, joints' and devices' poses in metres "
+                  "(docs/replay-output.md)");
+  cmd->add_option("--out-csv", o->out_csv, "Every tick as one CSV row (docs/replay-output.md)");
+  cmd->add_option("--out-units", o->out_units, "Length unit of the output BVH (JSON and CSV are in metres)")->capture_default_str();
   cmd->add_flag("--realtime", o->realtime,
                 "Play the input at its own pace, as devices would report it (implied by --publish)");
   cmd->add_option("--publish", o->publish,

@@ -25,7 +25,8 @@ target_link_libraries(sparsebody_daemon
 
 include(GNUInstallDirs)
 add_executable(sparsebodyd main.cpp)
-target_link_libraries(sparsebodyd PRIVATE sparsebody_daemon CLI11::CLI11 sparsebody_warnings)
+target_link_libraries(sparsebodyd PRIVATE sparsebody_daemon CLI11::CLI11 sparsebody_version
+  sparsebody_warnings)
 target_compile_definitions(sparsebodyd PRIVATE
   SPARSEBODY_DEFAULT_CONFIG="${CMAKE_INSTALL_FULL_SYSCONFDIR}/sparsebody/sparsebodyd.toml")
 
@@ -46,13 +47,19 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sparsebodyd.service DESTINATION ${SPAR
 # path, under DESTDIR when staging) only where none exists yet, so that reinstalling never
 # overwrites a user's settings.
 install(FILES sparsebodyd.toml DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# `cmake --install --prefix P` for another prefix than the configured one (a staging
+# folder) puts it under P/etc, not in the configured prefix's etc.
 install(CODE "
-  set(config \"\$ENV{DESTDIR}${CMAKE_INSTALL_FULL_SYSCONFDIR}/sparsebody/sparsebodyd.toml\")
+  set(etc \"${CMAKE_INSTALL_FULL_SYSCONFDIR}\")
+  if(NOT \"\${CMAKE_INSTALL_PREFIX}\" STREQUAL \"${CMAKE_INSTALL_PREFIX}\")
+    set(etc \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_SYSCONFDIR}\")
+  endif()
+  set(config \"\$ENV{DESTDIR}\${etc}/sparsebody/sparsebodyd.toml\")
   if(EXISTS \"\${config}\")
     message(STATUS \"Keeping: \${config}\")
   else()
     file(INSTALL \"${CMAKE_CURRENT_SOURCE_DIR}/sparsebodyd.toml\"
-         DESTINATION \"${CMAKE_INSTALL_FULL_SYSCONFDIR}/sparsebody\")
+         DESTINATION \"\${etc}/sparsebody\")
   endif()")
 install(FILES ${PROJECT_SOURCE_DIR}/udev/70-sparsebody.rules DESTINATION ${SPARSEBODY_UDEV_RULES_DIR})
 install(FILES systemd/sparsebody.sysusers DESTINATION ${SPARSEBODY_SYSUSERS_DIR}

@@ -61,11 +61,13 @@ constexpr std::array<Spelling<SourceConfig::Pace>, 2> kPaces = {{
     {"real-time", SourceConfig::Pace::real_time},
     {"as-fast-as-possible", SourceConfig::Pace::as_fast_as_possible},
 }};
-constexpr std::array<Spelling<PublisherConfig::Kind>, 4> kPublisherKinds = {{
+constexpr std::array<Spelling<PublisherConfig::Kind>, 6> kPublisherKinds = {{
     {"vmc", PublisherConfig::Kind::vmc},
     {"vrchat", PublisherConfig::Kind::vrchat},
     {"osc", PublisherConfig::Kind::osc},
     {"bvh", PublisherConfig::Kind::bvh},
+    {"json", PublisherConfig::Kind::json},
+    {"csv", PublisherConfig::Kind::csv},
 }};
 constexpr std::array<Spelling<int>, 5> kLogLevels = {{
     {"trace", 0}, {"debug", 1}, {"info", 2}, {"warn", 3}, {"error", 4}}};
@@ -466,7 +468,7 @@ constexpr std::array<KeyRule, 9> kPublishKeys = {{
     {"trackers", bit(PK::vrchat)},
     {"head_position", bit(PK::vrchat)},
     {"head_rotation", bit(PK::vrchat)},
-    {"path", bit(PK::bvh)},
+    {"path", bit(PK::bvh) | bit(PK::json) | bit(PK::csv)},
 }};
 
 // A key of the root that must hold a table ([model]); null when absent or not a table.
@@ -749,7 +751,8 @@ ReadPublisher read_publisher(Reader& r) {
   PublisherConfig& p = out.config;
   p.line = r.line();
   const auto kind = r.choice("kind", kPublisherKinds, "a publisher kind");
-  if (!r.has("kind")) r.report_missing("kind", "add kind = \"vmc\", \"vrchat\", \"osc\" or \"bvh\"");
+  if (!r.has("kind"))
+    r.report_missing("kind", "add kind = \"vmc\", \"vrchat\", \"osc\", \"bvh\", \"json\" or \"csv\"");
   if (kind) {
     p.kind = *kind;
     r.check_keys(kPublishKeys, bit(*kind), "for " + with_article(to_string(*kind)) + " publisher",
@@ -787,8 +790,9 @@ ReadPublisher read_publisher(Reader& r) {
   } else if (r.find("path")) {
     ok = false;
   }
-  if (kind == PK::bvh && !r.has("path")) {
-    r.report_missing("path", "a bvh recorder needs the file to write; add path = \"...\"");
+  if (kind && records_to_file(*kind) && !r.has("path")) {
+    r.report_missing("path", "a " + std::string(to_string(*kind)) +
+                                 " recorder needs the file to write; add path = \"...\"");
     ok = false;
   }
   out.target_ok = ok;
@@ -805,22 +809,22 @@ void check_targets(Mistakes& m, const std::vector<ReadPublisher>& pubs,
     if (!pubs[i].target_ok) continue;
     for (std::size_t j = 0; j < i; ++j) {
       const PublisherConfig& a = pubs[j].config;
-      if (!pubs[j].target_ok || a.kind != b.kind) continue;
-      if (b.kind != PK::bvh && a.host == b.host && a.port == b.port) {
+      if (!pubs[j].target_ok) continue;
+      if (a.kind == b.kind && !records_to_file(b.kind) && a.host == b.host && a.port == b.port) {
         m.add(b.line, key(i),
               "sends " + std::string(to_string(b.kind)) + " to " + b.host + ":" + std::to_string(b.port) +
                   " like " + key(j) + " (line " + std::to_string(a.line) +
                   "); change host or port, or remove one");
         break;
       }
-      if (b.kind == PK::bvh && a.path == b.path) {
+      if (records_to_file(a.kind) && records_to_file(b.kind) && a.path == b.path) {
         m.add(pubs[i].path_line, key(i) + ".path",
               "records to " + in_quotes(b.path) + " like " + key(j) + " (line " +
                   std::to_string(a.line) + "); give each recorder its own file");
         break;
       }
     }
-    if (b.kind != PK::bvh) {
+    if (!records_to_file(b.kind)) {
       // As fast as possible sends a whole recording's datagrams in a fraction of a second:
       // a receiver's socket buffer overflows and most of them are lost.
       for (std::size_t s = 0; s < sources.size(); ++s) {
@@ -904,7 +908,9 @@ std::uint16_t default_port(PublisherConfig::Kind k) {
     case PK::vmc: return kVmcDefaultPort;
     case PK::vrchat: return kVrchatDefaultPort;
     case PK::osc: return kOscDefaultPort;
-    case PK::bvh: return 0;
+    case PK::bvh:
+    case PK::json:
+    case PK::csv: return 0;
   }
   return 0;
 }

@@ -73,7 +73,8 @@ struct SourceConfig {
 };
 
 struct PublisherConfig {
-  enum class Kind { vmc, vrchat, osc, bvh };  // "vmc", "vrchat", "osc", "bvh"
+  // "vmc", "vrchat", "osc" send datagrams; "bvh", "json" (JSON Lines), "csv" record a file.
+  enum class Kind { vmc, vrchat, osc, bvh, json, csv };
   Kind kind = Kind::vmc;
   std::string host = "127.0.0.1";  // vmc, vrchat, osc: an IPv4/IPv6 address or a host name
   std::uint16_t port = 0;          // the parser fills in default_port(kind) when unset
@@ -85,13 +86,19 @@ struct PublisherConfig {
   bool optional_bones = true;  // vmc: send UpperChest and Left/RightShoulder (publish/vmc_publisher.hpp)
   bool head_position = true;   // vrchat: /tracking/trackers/head/position every tick
   bool head_rotation = false;  // vrchat: yaw-only /tracking/trackers/head/rotation
-  std::string path;            // bvh: output file, resolved against the config's folder
-  // bvh, not a config key: the daemon never truncates an earlier recording (it numbers
-  // the new file instead); `sparsebody replay --out-bvh` overwrites, as a command does.
+  std::string path;            // recorders: output file, resolved against the config's folder
+  // Recorders, not a config key: the daemon never truncates an earlier recording (it
+  // numbers the new file instead); `sparsebody replay --out-*` overwrites, as a command does.
   bool overwrite = false;
   LengthUnit unit = LengthUnit::centimetres;  // bvh, not a config key: replay's --out-units
   int line = 0;  // where the [[publish]] table starts, for later errors
 };
+
+// bvh, json and csv: the publishers that write a file rather than send datagrams.
+constexpr bool records_to_file(PublisherConfig::Kind k) {
+  return k == PublisherConfig::Kind::bvh || k == PublisherConfig::Kind::json ||
+         k == PublisherConfig::Kind::csv;
+}
 
 struct DaemonConfig {
   std::string file;  // the config file as given

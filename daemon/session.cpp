@@ -11,6 +11,7 @@
 #include "daemon/device_sources.hpp"
 #include "model/model_catalog.hpp"
 #include "publish/bvh_recorder.hpp"
+#include "publish/tick_recorders.hpp"
 #include "publish/osc_publisher.hpp"
 #include "publish/vmc_publisher.hpp"
 #include "publish/vrchat_publisher.hpp"
@@ -58,6 +59,10 @@ Result<std::unique_ptr<Publisher>> make_publisher(const PublisherConfig& p, doub
       return create_vrchat_publisher({p.host, p.port, p.trackers, p.head_position, p.head_rotation});
     case PublisherConfig::Kind::bvh:
       return create_bvh_recorder({p.path, p.overwrite, p.unit, rate_hz});
+    case PublisherConfig::Kind::json:
+      return create_json_lines_recorder({p.path, p.overwrite});
+    case PublisherConfig::Kind::csv:
+      return create_csv_recorder({p.path, p.overwrite});
   }
   return Error{"unknown publisher kind"};
 }
@@ -155,7 +160,7 @@ Result<std::unique_ptr<Session>> Session::create(const DaemonConfig& config,
   std::vector<std::unique_ptr<Publisher>> publishers;
   for (const bool recorders : {false, true})
     for (const PublisherConfig& p : config.publishers) {
-      if ((p.kind == PublisherConfig::Kind::bvh) != recorders) continue;
+      if (records_to_file(p.kind) != recorders) continue;
       auto publisher = make_publisher(p, tracker.value().rate_hz());
       if (!publisher) return Error{where(config.file, p.line, "publish") + publisher.error().message};
       publishers.push_back(std::move(publisher.value()));

@@ -65,6 +65,7 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
   }
   if (!(m.rate_hz > 0.0 && m.rate_hz < 1000.0)) return bad("rate_hz", "must be a positive rate");
   if (const std::string* h = get("data_hash")) m.data_hash = *h;
+  if (const std::string* w = get("sparsebody_version")) m.written_by = *w;
   if (const std::string* v = get("velocity_source")) {
     const auto source = parse_velocity_source(*v);
     if (!source) return bad("velocity_source", "'" + *v + "' is not world or normalised");

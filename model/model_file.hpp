@@ -34,6 +34,7 @@ struct ModelInfo {
   Architecture arch;
   double rate_hz = kModelRateHz;
   std::string data_hash;
+  std::string written_by;  // metadata "sparsebody_version": the version that exported it
   // Which velocity features it was trained on (metadata "velocity_source"; absent: world).
   // replay computes features to match; eval refuses data that does not match. Normalised
   // models are the model card's ablation; a live daemon must refuse them.

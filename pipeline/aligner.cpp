@@ -48,9 +48,9 @@ PushResult Aligner::push(const DeviceSample& in) {
     return PushResult::rejected_quaternion;
   }
   PushResult result = PushResult::accepted;
-  if (std::abs(norm - 1.0) > 1e-6) {
+  const bool repaired = std::abs(norm - 1.0) > 1e-6;
+  if (repaired) {
     s.pose.orientation.coeffs() /= norm;
-    ++st.renormalised;
     result = PushResult::renormalised;
   }
 
@@ -71,6 +71,7 @@ PushResult Aligner::push(const DeviceSample& in) {
 
   if (!ring.push(s)) ++st.overflow_dropped;
   ++st.accepted;
+  st.renormalised += repaired;  // counted once accepted: a repaired duplicate is a duplicate
   latest_ = any_sample_ && latest_ > s.t_ns ? latest_ : s.t_ns;
   any_sample_ = true;
   return result;

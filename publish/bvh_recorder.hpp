@@ -2,11 +2,9 @@
 // read (mocap/bvh_writer.hpp: product.md's joint names, Z X Y rotation channels, the
 // canonical skeleton's hierarchy in the first tick's proportions, centimetres by default).
 //
-// The pipeline thread only queues each tick's pose (core/spsc_queue.hpp, about 17 s at
-// 30 Hz; a full queue drops the tick and counts it); a writer thread of the recorder's own
-// formats and writes the lines, so a slow disk never holds a tick. The file is valid as it
-// grows except for its frame count, which close() writes (and a recorder killed before
-// close leaves as 0). A recorder closed before any tick removes its file.
+// Queued and written off the pipeline thread (publish/file_recorder.hpp). The file is valid
+// as it grows except for its frame count, which close() writes (and a recorder killed
+// before close leaves as 0).
 #pragma once
 
 #include <memory>

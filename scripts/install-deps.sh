@@ -11,6 +11,7 @@ packages=(
   libspdlog-dev libfmt-dev liblo-dev liblo-tools libpcap-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libsystemd-dev systemd
   python3-torch python3-numpy python3-matplotlib python3-tqdm libopenblas0-pthread
+  python3-jsonschema
 )
 
 missing=()

@@ -77,6 +77,12 @@ sparsebody_test(publish_tests publish/osc_writer_test.cpp publish/unity_frame_te
 target_link_libraries(publish_tests PRIVATE sparsebody_publish PkgConfig::LIBLO)
 
 add_subdirectory(daemon)
+add_subdirectory(api)
+
+# replay --out-json / --out-csv against docs/schema/ticks-v1.schema.json (python3-jsonschema).
+add_test(NAME replay_output
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_output_test.py
+    $<TARGET_FILE:sparsebody> ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(drivers/polhemus)
 add_subdirectory(drivers/vmc_input)

@@ -319,7 +319,7 @@ TEST(DaemonConfig, EveryMistakeIsOneLineWithItsLineAndKey) {
       {"path = \"./out/x/../body.bvh\"", "publish[11].path",
        "records to \"/etc/sparsebody/out/body.bvh\" like publish[10] (line "},
       {"[[publish]]"},
-      {"kind = \"midi\"", "publish[12].kind", "allowed: \"vmc\", \"vrchat\", \"osc\", \"bvh\""},
+      {"kind = \"midi\"", "publish[12].kind", "allowed: \"vmc\", \"vrchat\", \"osc\", \"bvh\", \"json\", \"csv\""},
       {"port = 0", "publish[12].port", "allowed: an integer in [1, 65535]"},
       {"[[publish]]"},
       {"kind = \"vmc\""},
@@ -606,6 +606,32 @@ TEST(DaemonConfig, ConfigSpellings) {
   EXPECT_EQ(to_string(PublisherConfig::Kind::vrchat), "vrchat");
   EXPECT_EQ(to_string(PublisherConfig::Kind::osc), "osc");
   EXPECT_EQ(to_string(PublisherConfig::Kind::bvh), "bvh");
+  EXPECT_EQ(to_string(PublisherConfig::Kind::json), "json");
+  EXPECT_EQ(to_string(PublisherConfig::Kind::csv), "csv");
+}
+
+// JSON Lines and CSV recorders are recorders: a path each, never one another's, no port.
+TEST(DaemonConfig, TickRecorders) {
+  const DaemonConfig c = parsed(
+      "[[source]]\nkind = \"demo\"\n"
+      "[[publish]]\nkind = \"json\"\npath = \"/rec/ticks.jsonl\"\n"
+      "[[publish]]\nkind = \"csv\"\npath = \"/rec/ticks.csv\"\n");
+  ASSERT_EQ(c.publishers.size(), 2u);
+  EXPECT_EQ(c.publishers[0].kind, PublisherConfig::Kind::json);
+  EXPECT_EQ(c.publishers[0].path, "/rec/ticks.jsonl");
+  EXPECT_EQ(c.publishers[1].kind, PublisherConfig::Kind::csv);
+  EXPECT_TRUE(records_to_file(PublisherConfig::Kind::csv));
+  EXPECT_FALSE(records_to_file(PublisherConfig::Kind::vrchat));
+  EXPECT_NE(error_of("[[publish]]\nkind = \"json\"\n").find(
+                "missing; a json recorder needs the file to write"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[publish]]\nkind = \"bvh\"\npath = \"/rec/a\"\n"
+                     "[[publish]]\nkind = \"csv\"\npath = \"/rec/a\"\n")
+                .find("records to \"/rec/a\" like publish[1]"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[publish]]\nkind = \"csv\"\npath = \"/rec/a\"\nport = 9000\n")
+                .find("a csv publisher takes no port"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -22,7 +22,16 @@ def _read(path=HEADER):
     return values
 
 
+def _read_version(path=HEADER.parents[1] / "VERSION"):
+    try:
+        return path.read_text().splitlines()[0].strip()
+    except (OSError, IndexError) as e:
+        raise RuntimeError(f"{path}: cannot read the project's version ({e})") from e
+
+
 _V = _read()
+# The project's version (its one definition, also CMake's): weight files record it.
+VERSION = _read_version()
 JOINTS = _V["kJointCount"]
 ROT6D = _V["kRot6dValues"]
 POSE = _V["kPoseValues"]          # root global orientation + 21 local rotations, 6D each

@@ -13,7 +13,7 @@ import numpy as np
 import torch
 
 from . import checkpoints, safetensors_io
-from .conventions import FEATURES, JOINTS, RATE_HZ
+from .conventions import FEATURES, JOINTS, RATE_HZ, VERSION
 from .inference import body_from_6d, predict_avatarposer, predict_lstm, predict_sparsebody
 from .models import DEFAULT_ARCH, AvatarPoser, SequenceModel, SparseEncoder
 
@@ -65,6 +65,7 @@ def metadata(kind, arch, rate, data_hash, description, velocity_source="world"):
             "architecture": json.dumps(arch, sort_keys=True), "feature_version": FEATURE_VERSION,
             "velocity_source": velocity_source,
             "rate_hz": rate, "data_hash": data_hash or "", "description": description,
+            "sparsebody_version": VERSION,
             "exported": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ")}
 
 
