@@ -4,7 +4,8 @@
 // Schema docs/schema/ticks-v1.schema.json; or CSV, one row a tick, the same values less the
 // local rotations. Metres and unit quaternions (w, x, y, z) in the input's world frame,
 // numbers at round-trip precision. Queued and written off the pipeline thread
-// (publish/file_recorder.hpp); a file cut off by a crash is whole up to its last line.
+// (publish/file_recorder.hpp); a file cut off by a crash keeps every line written
+// before it (only the last can be cut short).
 #pragma once
 
 #include <memory>

@@ -1,6 +1,8 @@
 // Replays a recorded device log through sparsebody's tracker and checks the body it gives:
 // every tick tracked, the head where the headset is, the pelvis at a standing person's
-// height, a foot on the floor. Exit status 0 when the recording passes.
+// height, a foot on the floor. Then streams the same samples through a Tracker one by one,
+// as a live program would, and checks that it gives the replay's bodies. Exit status 0
+// when the recording passes.
 //
 //   replay_check LOG [MODEL]     (MODEL: a shipped name or a weight file; default sparsebody)
 #include <algorithm>
@@ -53,12 +55,36 @@ int main(int argc, char** argv) {
     lowest_foot = std::min({lowest_foot, body.joints[sb::index(sb::Joint::left_foot)].position.y,
                             body.joints[sb::index(sb::Joint::right_foot)].position.y});
   }
+
+  // Streaming: push each sample as it would arrive, poll the ticks due at its time.
+  sb::TrackerSettings settings;
+  settings.skeleton = replay->skeleton;  // the replay's calibration
+  auto tracker = sb::Tracker::create(*model, settings);
+  if (!tracker) {
+    std::fprintf(stderr, "replay_check: %s\n", tracker.error().message.c_str());
+    return 2;
+  }
+  std::size_t streamed = 0;
+  double stream_gap = 0.0;  // furthest any streamed pelvis is from the replay's
+  sb::Body body;
+  for (const sb::Sample& s : *samples) {
+    tracker->push(s);
+    while (tracker->poll(s.t_ns, body)) {
+      if (streamed < replay->bodies.size())
+        stream_gap = std::max(stream_gap, distance(body.joints[0].position,
+                                                   replay->bodies[streamed].joints[0].position));
+      ++streamed;
+    }
+  }
+
   const bool ok = failures == 0 && worst_head < 0.2 && lowest_pelvis > 0.6 &&
-                  highest_pelvis < 1.2 && lowest_foot > -0.15 && lowest_foot < 0.15;
+                  highest_pelvis < 1.2 && lowest_foot > -0.15 && lowest_foot < 0.15 &&
+                  streamed + 1 >= replay->bodies.size() && stream_gap < 1e-9;
   std::printf(
       "replay_check: sparsebody %s, model %s: %zu ticks, %d untracked; head at most "
-      "%.3f m from the headset; pelvis %.3f to %.3f m high; lowest foot %.3f m: %s\n",
+      "%.3f m from the headset; pelvis %.3f to %.3f m high; lowest foot %.3f m; "
+      "streamed %zu ticks, at most %.1e m from the replay: %s\n",
       sb::version(), model->info().kind.c_str(), replay->bodies.size(), failures, worst_head,
-      lowest_pelvis, highest_pelvis, lowest_foot, ok ? "pass" : "FAIL");
+      lowest_pelvis, highest_pelvis, lowest_foot, streamed, stream_gap, ok ? "pass" : "FAIL");
   return ok ? 0 : 1;
 }

@@ -18,9 +18,12 @@ if(NOT SPARSEBODY_SANITIZERS)
   gtest_discover_tests(api_no_allocation_test DISCOVERY_TIMEOUT 60)
 endif()
 
-# The library exports the sparsebody::api names and nothing of the stages.
-add_test(NAME api_exported_symbols
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:sparsebody_lib>)
+# The library exports the sparsebody::api names and nothing of the stages. Not under the
+# sanitizers: their instrumentation adds symbols of its own, and that build is not shipped.
+if(NOT SPARSEBODY_SANITIZERS)
+  add_test(NAME api_exported_symbols
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exported_symbols_test.sh $<TARGET_FILE:sparsebody_lib>)
+endif()
 
 # The installed package, as a downstream project gets it (examples/replay-check).
 add_test(NAME api_package

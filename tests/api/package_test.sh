@@ -59,9 +59,19 @@ if cmake -S "$stage/newer" -B "$stage/newer/build" -DCMAKE_PREFIX_PATH="$prefix"
   echo "find_package(sparsebody 99.0) was satisfied"; exit 1
 fi
 
+# One version everywhere: VERSION, both tools, pkg-config (above), the library (the example
+# prints it) and the shipped weights' metadata.
+version="$(cat "$source/VERSION")"
+[ "$("$prefix/bin/sparsebody" --version)" = "sparsebody $version" ] || { echo "sparsebody --version is not $version"; exit 1; }
+[ "$("$prefix/bin/sparsebodyd" --version)" = "sparsebodyd $version" ] || { echo "sparsebodyd --version is not $version"; exit 1; }
+env -u SPARSEBODY_MODEL_DIR "$prefix/bin/sparsebody" model-info --model sparsebody | grep -q "exported by sparsebody $version" \
+  || { echo "the installed weights do not record version $version"; exit 1; }
+
 "$prefix/bin/sparsebody" demo --seconds 8 --out-dir "$stage/demo" > /dev/null
 log="$stage/demo/walk_and_reach_devices.csv"
-env -u SPARSEBODY_MODEL_DIR "$stage/example/replay_check" "$log"
+out="$(env -u SPARSEBODY_MODEL_DIR "$stage/example/replay_check" "$log")"
+echo "$out"
+case "$out" in *"sparsebody $version, model sparsebody"*": pass") ;; *) echo "unexpected: $out"; exit 1 ;; esac
 env -u SPARSEBODY_MODEL_DIR "$stage/by-pkg-config" "$log" > /dev/null
 # It runs on the staged library, and that library found the staged weights by name.
 ldd "$stage/example/replay_check" | grep -q "$prefix/$libdir/libsparsebody.so" \

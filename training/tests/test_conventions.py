@@ -20,6 +20,13 @@ class TestConventions(unittest.TestCase):
             with self.assertRaisesRegex(RuntimeError, "kWindowTicks"):
                 conventions._read(bad)
 
+    def test_weight_files_record_the_projects_version(self):
+        from sparsebody_train import export
+        version = (conventions.HEADER.parents[1] / "VERSION").read_text().strip()
+        self.assertEqual(conventions.VERSION, version)
+        meta = export.metadata("lstm", {}, 30.0, "", "test")
+        self.assertEqual(meta["sparsebody_version"], version)
+
 
 if __name__ == "__main__":
     unittest.main()
