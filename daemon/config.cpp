@@ -33,13 +33,14 @@ struct Spelling {
   E value;
 };
 
-constexpr std::array<Spelling<SourceConfig::Kind>, 7> kSourceKinds = {{
+constexpr std::array<Spelling<SourceConfig::Kind>, 8> kSourceKinds = {{
     {"device-log", SourceConfig::Kind::device_log},
     {"bvh", SourceConfig::Kind::bvh},
     {"demo", SourceConfig::Kind::demo},
     {"hydra", SourceConfig::Kind::hydra},
     {"polhemus", SourceConfig::Kind::polhemus},
     {"vmc", SourceConfig::Kind::vmc},
+    {"vrchat", SourceConfig::Kind::vrchat},
     {"capture", SourceConfig::Kind::capture},
 }};
 // The drivers whose traffic a capture may hold.
@@ -444,7 +445,7 @@ constexpr std::array<KeyRule, 3> kDaemonKeys = {{{"state_directory"}, {"status_s
 constexpr unsigned kNetwork = bit(PK::vmc) | bit(PK::vrchat) | bit(PK::osc);
 constexpr unsigned kReplays = bit(SK::device_log) | bit(SK::bvh) | bit(SK::demo) | bit(SK::capture);
 constexpr unsigned kTrackers = bit(SK::hydra) | bit(SK::polhemus) | bit(SK::capture);
-constexpr std::array<KeyRule, 13> kSourceKeys = {{
+constexpr std::array<KeyRule, 15> kSourceKeys = {{
     {"kind"},
     {"path", bit(SK::device_log) | bit(SK::bvh) | bit(SK::capture)},
     {"pace", kReplays},
@@ -454,8 +455,10 @@ constexpr std::array<KeyRule, 13> kSourceKeys = {{
     {"driver", bit(SK::capture)},
     {"roles", kTrackers | bit(SK::vmc)},
     {"serial", bit(SK::hydra) | bit(SK::polhemus)},
-    {"host", bit(SK::vmc)},
-    {"port", bit(SK::vmc)},
+    {"host", bit(SK::vmc) | bit(SK::vrchat)},
+    {"port", bit(SK::vmc) | bit(SK::vrchat)},
+    {"http_port", bit(SK::vrchat)},
+    {"advertise", bit(SK::vrchat)},
     {"base_position", kTrackers},
     {"base_rotation_degrees", kTrackers},
 }};
@@ -650,7 +653,7 @@ SourceConfig read_source(Reader& r) {
   const auto kind = r.choice("kind", kSourceKinds, "a source kind");
   if (!r.has("kind"))
     r.report_missing("kind", "add kind = \"device-log\", \"bvh\", \"demo\", \"hydra\", "
-                             "\"polhemus\", \"vmc\" or \"capture\"");
+                             "\"polhemus\", \"vmc\", \"vrchat\" or \"capture\"");
   if (kind) {
     s.kind = *kind;
     r.check_keys(kSourceKeys, bit(*kind), "for " + with_article(to_string(*kind)) + " source",
@@ -658,7 +661,7 @@ SourceConfig read_source(Reader& r) {
   } else {
     r.check_keys(kSourceKeys, 0, "in [[source]]", kNoKind);
   }
-  const bool live = kind == SK::hydra || kind == SK::polhemus || kind == SK::vmc;
+  const bool live = kind == SK::hydra || kind == SK::polhemus || kind == SK::vmc || kind == SK::vrchat;
   if (auto p = r.path("path")) s.path = std::move(*p);
   if (kind && (*kind == SK::device_log || *kind == SK::bvh || *kind == SK::capture) && !r.has("path"))
     r.report_missing("path", std::string("a ") +
@@ -676,7 +679,12 @@ SourceConfig read_source(Reader& r) {
   if (const auto serial = r.string("serial", "the device's serial number")) s.serial = *serial;
   if (const auto host = r.string("host", "an IPv4/IPv6 address to listen on, e.g. \"127.0.0.1\""))
     s.host = *host;
-  if (const auto port = r.integer("port", 1, 65535)) s.port = static_cast<std::uint16_t>(*port);
+  // VRChat finds its app's ports through OSCQuery: any free one by default.
+  if (kind == SK::vrchat) s.port = 0;
+  if (const auto port = r.integer("port", kind == SK::vrchat ? 0 : 1, 65535))
+    s.port = static_cast<std::uint16_t>(*port);
+  if (const auto port = r.integer("http_port", 0, 65535)) s.http_port = static_cast<std::uint16_t>(*port);
+  if (const auto b = r.boolean("advertise")) s.advertise = *b;
   s.base_position = read_triple(r, "base_position", 100.0);
   if (const auto rot = read_triple(r, "base_rotation_degrees", 360.0)) s.base_rotation_degrees = *rot;
   if (live) s.loop = false;  // a device does not loop; pace and loop are not its keys

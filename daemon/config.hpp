@@ -43,9 +43,10 @@
 namespace sparsebody {
 
 struct SourceConfig {
-  // "device-log", "bvh", "demo": replays and simulations; "hydra", "polhemus", "vmc": live
-  // devices (drivers/); "capture": a usbmon capture of a hydra or polhemus, replayed.
-  enum class Kind { device_log, bvh, demo, hydra, polhemus, vmc, capture };
+  // "device-log", "bvh", "demo": replays and simulations; "hydra", "polhemus", "vmc",
+  // "vrchat": live devices (drivers/); "capture": a usbmon capture of a hydra or polhemus,
+  // replayed.
+  enum class Kind { device_log, bvh, demo, hydra, polhemus, vmc, capture, vrchat };
   Kind kind = Kind::device_log;
   std::string path;  // device-log, bvh, capture: resolved against the config file's folder
   enum class Pace { real_time, as_fast_as_possible };  // "real-time", "as-fast-as-possible"
@@ -62,8 +63,10 @@ struct SourceConfig {
   // role of "none" leaves a channel out; with roles given, a channel not named carries none.
   std::vector<std::pair<std::string, std::optional<DeviceRole>>> roles;
   std::string serial;  // hydra, polhemus: which device, when several are plugged in
-  std::string host = "127.0.0.1";  // vmc: the address to listen on
-  std::uint16_t port = 39540;      // vmc: the port (VMC's Performer input)
+  std::string host = "127.0.0.1";  // vmc, vrchat: the address to listen on
+  std::uint16_t port = 39540;      // vmc: the port (VMC's Performer input); vrchat: OSC, 0 any
+  std::uint16_t http_port = 0;     // vrchat: the OSCQuery service's port, 0: any free one
+  bool advertise = true;           // vrchat: announce over mDNS, so VRChat finds it
   // hydra, polhemus, capture: where the tracker's base is, replacing the driver's default
   // (a desk in front of the user): its origin in metres, and turned about the world's
   // X, then Y, then Z axes by these degrees after the driver's default axes.

@@ -12,6 +12,7 @@
 #include "drivers/recorded_source.hpp"
 #include "drivers/simulated/simulated_source.hpp"
 #include "drivers/vmc_input/vmc_input_source.hpp"
+#include "drivers/vrchat/vrchat_source.hpp"
 #include "mocap/demo_motion.hpp"
 #include "mocap/motion_loader.hpp"
 
@@ -76,6 +77,15 @@ VmcInputOptions vmc_options(const SourceConfig& s) {
   return o;
 }
 
+VrchatSourceOptions vrchat_options(const SourceConfig& s) {
+  VrchatSourceOptions o;
+  o.host = s.host;
+  o.osc_port = s.port;
+  o.http_port = s.http_port;
+  o.advertise = s.advertise;
+  return o;
+}
+
 }  // namespace
 
 Result<DecodedCapture> decode_capture(const SourceConfig& s) {
@@ -103,6 +113,8 @@ Result<std::unique_ptr<DeviceSource>> make_source(const SourceConfig& s) {
       return create_polhemus_source(polhemus_options(s));
     case SourceConfig::Kind::vmc:
       return create_vmc_input_source(vmc_options(s));
+    case SourceConfig::Kind::vrchat:
+      return create_vrchat_source(vrchat_options(s));
     case SourceConfig::Kind::capture: {
       auto decoded = decode_capture(s);
       if (!decoded) return decoded.error();

@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libhidapi-dev libusb-1.0-0-dev libboost-dev
   libspdlog-dev libfmt-dev liblo-dev liblo-tools libpcap-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libsystemd-dev systemd
+  libavahi-client-dev avahi-daemon avahi-utils dbus
   python3-torch python3-numpy python3-matplotlib python3-tqdm libopenblas0-pthread
   python3-jsonschema
 )

@@ -7,6 +7,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+# The VRChat source's mDNS test needs an avahi-daemon (on the system D-Bus). A machine
+# that runs systemd has both; a bare container or CI machine gets them started here, if
+# this runs as root. Without them that test is skipped, saying why.
+if [ "$(id -u)" -eq 0 ] && ! pgrep -x avahi-daemon > /dev/null; then
+  mkdir -p /run/dbus
+  [ -S /run/dbus/system_bus_socket ] || dbus-daemon --system --fork || true
+  avahi-daemon --daemonize --no-chroot || echo "run-tests: could not start avahi-daemon" >&2
+fi
 jobs="$(nproc)"
 # Line tables only (-g1, as the asan preset has): enough for every backtrace and sanitizer
 # report to name file and line, and quicker to build on these 2-core machines than full

@@ -87,6 +87,7 @@ add_test(NAME replay_output
 add_subdirectory(drivers/polhemus)
 add_subdirectory(drivers/vmc_input)
 add_subdirectory(drivers/hydra)
+add_subdirectory(drivers/vrchat)
 
 sparsebody_test(udev_rules_test drivers/udev_rules_test.cpp)
 target_link_libraries(udev_rules_test PRIVATE sparsebody_drv_hydra sparsebody_drv_polhemus)

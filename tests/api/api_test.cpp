@@ -165,7 +165,10 @@ TEST(Api, ReplayMatchesTheCommandLinesJsonOutput) {
   }
   EXPECT_EQ(n, r->bodies.size());
   EXPECT_GT(n, 150u);
-  EXPECT_EQ(worst, 0.0) << "the library and the command line disagree";
+  // Equal in the dev and release builds. The sanitizer build compiles the model stage at
+  // another optimisation level than the rest, and the linker may pick either copy of an
+  // inline function for each binary: the last bit can differ there.
+  EXPECT_LT(worst, 1e-12) << "the library and the command line disagree";
   EXPECT_EQ(r->counts.ticks, n);
   // Calibrated on the recording: not the standard skeleton.
   EXPECT_NE(r->skeleton.head_height(), api::Skeleton::standard().head_height());

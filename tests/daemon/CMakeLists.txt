@@ -5,7 +5,7 @@ target_link_libraries(daemon_tests PRIVATE sparsebody_daemon spdlog::spdlog)
 target_compile_definitions(daemon_tests PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The real binaries against liblo's oscdump on loopback ports.
-sparsebody_test(daemon_e2e_tests daemon_e2e_test.cpp)
+sparsebody_test(daemon_e2e_tests daemon_e2e_test.cpp vrchat_e2e_test.cpp)
 target_link_libraries(daemon_e2e_tests PRIVATE sparsebody_daemon sparsebody_drv_polhemus PkgConfig::LIBLO)
 target_compile_definitions(daemon_e2e_tests PRIVATE SPARSEBODYD="$<TARGET_FILE:sparsebodyd>"
   SPARSEBODY_CLI="$<TARGET_FILE:sparsebody>")

@@ -85,7 +85,7 @@ TEST(DaemonConfig, ExampleCommentedOutExamplesAreValid) {
   all.erase(first, second - first);
   const DaemonConfig c = parsed(all, kExample);
   const fs::path dir = fs::path(kExample).parent_path().lexically_normal();
-  ASSERT_EQ(c.sources.size(), 4u);
+  ASSERT_EQ(c.sources.size(), 5u);
   EXPECT_EQ(c.sources[0].kind, SourceConfig::Kind::device_log);
   EXPECT_EQ(c.sources[0].path, (dir / "recordings/session.csv").string());
   EXPECT_FALSE(c.sources[0].loop);
@@ -100,6 +100,10 @@ TEST(DaemonConfig, ExampleCommentedOutExamplesAreValid) {
   EXPECT_EQ((*c.sources[2].base_position)[1], 0.75);
   EXPECT_EQ(c.sources[3].kind, SourceConfig::Kind::capture);
   EXPECT_EQ(c.sources[3].driver, SourceConfig::Kind::polhemus);
+  EXPECT_EQ(c.sources[4].kind, SourceConfig::Kind::vrchat);
+  EXPECT_EQ(c.sources[4].port, 0);
+  EXPECT_EQ(c.sources[4].http_port, 0);
+  EXPECT_TRUE(c.sources[4].advertise);
   ASSERT_EQ(c.publishers.size(), 4u);
   EXPECT_EQ(c.publishers[2].kind, PublisherConfig::Kind::vrchat);
   EXPECT_EQ(c.publishers[2].port, 9000);
@@ -254,7 +258,7 @@ TEST(DaemonConfig, EveryMistakeIsOneLineWithItsLineAndKey) {
        "allowed in [daemon]: state_directory, status_socket, log_level"},
       {"status_socket = \"\"", "daemon.status_socket", "empty path"},
       {""},
-      {"[[source]]", "source[1].kind", "missing; add kind = \"device-log\", \"bvh\", \"demo\", \"hydra\", \"polhemus\", \"vmc\" or \"capture\""},
+      {"[[source]]", "source[1].kind", "missing; add kind = \"device-log\", \"bvh\", \"demo\", \"hydra\", \"polhemus\", \"vmc\", \"vrchat\" or \"capture\""},
       {"path = \"a.csv\""},
       {"[[source]]"},
       {"kind = \"webcam\"", "source[2].kind", "allowed: \"device-log\", \"bvh\", \"demo\""},
@@ -392,7 +396,7 @@ TEST(DaemonConfig, LiveDeviceSourceMistakes) {
       ":3: source[1].roles.left: \"hed\" is not a role; allowed: \"head\", \"left_hand\", \"right_hand\", \"none\"",
       ":3: source[1].roles.middle: \"middle\" is not a channel: a Hydra has the wands \"left\" and \"right\"",
       ":4: source[1].pace: a hydra source takes no pace; remove it (pace is for device-log, bvh, demo and capture sources)",
-      ":5: source[1].port: a hydra source takes no port; remove it (port is for vmc sources)",
+      ":5: source[1].port: a hydra source takes no port; remove it (port is for vmc and vrchat sources)",
       ":8: source[2].roles.17: \"17\" is not a channel: a Polhemus station is a number from 1 to 16",
       ":8: source[2].roles.2: the head is already \"1\"'s; give each role one channel",
       ":9: source[2].base_position: expected an array of three numbers, got an array; allowed: three numbers in [-100, 100]",
@@ -425,7 +429,7 @@ TEST(DaemonConfig, WrongShapesOfTables) {
             kFile + ":1: source[1]: expected a table, got an integer");
   EXPECT_EQ(error_of("[[source]]\nkind = 3\n"),
             kFile + ":2: source[1].kind: expected a string, got an integer; allowed: "
-                    "\"device-log\", \"bvh\", \"demo\", \"hydra\", \"polhemus\", \"vmc\", \"capture\"");
+                    "\"device-log\", \"bvh\", \"demo\", \"hydra\", \"polhemus\", \"vmc\", \"vrchat\", \"capture\"");
   EXPECT_EQ(error_of("[[source]]\nkind = \"demo\"\n[[publish]]\nkind = \"vrchat\"\ntrackers = \"pelvis\"\n"),
             kFile + ":5: publish[1].trackers: expected an array of joint names, got a string; "
                     "allowed: e.g. [\"pelvis\", \"left_ankle\", \"right_ankle\"]");
@@ -563,7 +567,7 @@ TEST(DaemonConfig, OddKeysAndValuesStayOnOneLine) {
                     "pace, loop, seed, seconds");
   EXPECT_EQ(error_of("[[source]]\nkind = \"\"\"de\nmo\"\"\"\n"),
             kFile + ":2: source[1].kind: \"de\\nmo\" is not a source kind; did you mean \"demo\"? allowed: \"device-log\", "
-                    "\"bvh\", \"demo\", \"hydra\", \"polhemus\", \"vmc\", \"capture\"");
+                    "\"bvh\", \"demo\", \"hydra\", \"polhemus\", \"vmc\", \"vrchat\", \"capture\"");
 }
 
 TEST(DaemonConfig, SyntaxErrorIsOneLine) {
@@ -608,6 +612,24 @@ TEST(DaemonConfig, ConfigSpellings) {
   EXPECT_EQ(to_string(PublisherConfig::Kind::bvh), "bvh");
   EXPECT_EQ(to_string(PublisherConfig::Kind::json), "json");
   EXPECT_EQ(to_string(PublisherConfig::Kind::csv), "csv");
+}
+
+TEST(DaemonConfig, VrchatSource) {
+  const DaemonConfig c = parsed(
+      "[[source]]\nkind = \"vrchat\"\nhost = \"0.0.0.0\"\nport = 9010\nhttp_port = 9011\n"
+      "advertise = false\n[[publish]]\nkind = \"vrchat\"\nhost = \"192.168.1.30\"\n");
+  ASSERT_EQ(c.sources.size(), 1u);
+  EXPECT_EQ(c.sources[0].kind, SourceConfig::Kind::vrchat);
+  EXPECT_EQ(c.sources[0].host, "0.0.0.0");
+  EXPECT_EQ(c.sources[0].port, 9010);
+  EXPECT_EQ(c.sources[0].http_port, 9011);
+  EXPECT_FALSE(c.sources[0].advertise);
+  EXPECT_EQ(parsed("[[source]]\nkind = \"vrchat\"\n").sources[0].port, 0);  // any free port
+  EXPECT_NE(error_of("[[source]]\nkind = \"vrchat\"\nroles = { a = \"head\" }\n")
+                .find("a vrchat source takes no roles"),
+            std::string::npos);
+  EXPECT_NE(error_of("[[source]]\nkind = \"vmc\"\nhttp_port = 1\n").find("http_port"),
+            std::string::npos);
 }
 
 // JSON Lines and CSV recorders are recorders: a path each, never one another's, no port.
