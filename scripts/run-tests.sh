@@ -10,7 +10,7 @@ bash scripts/install-deps.sh
 # The VRChat source's mDNS test needs an avahi-daemon (on the system D-Bus). A machine
 # that runs systemd has both; a bare container or CI machine gets them started here, if
 # this runs as root. Without them that test is skipped, saying why.
-if [ "$(id -u)" -eq 0 ] && ! pgrep -x avahi-daemon > /dev/null; then
+if [ "$(id -u)" -eq 0 ] && ! avahi-daemon --check 2> /dev/null; then
   mkdir -p /run/dbus
   [ -S /run/dbus/system_bus_socket ] || dbus-daemon --system --fork || true
   avahi-daemon --daemonize --no-chroot || echo "run-tests: could not start avahi-daemon" >&2
