@@ -28,6 +28,9 @@ class VrchatPublisher final : public UdpPublisher {
   std::string_view kind() const override { return "vrchat"; }
 
   void publish(const TrackerTick& tick, const PublishContext&) noexcept override {
+    // A device lost: VRChat has no way to mark trackers as untracked, and a body guessed
+    // from a device's last pose is worse than trackers that pause.
+    if (!tick.body.valid) return;
     for (std::size_t n = 0; n < options_.trackers.size(); ++n) {
       const Pose& p = tick.body.world[index(options_.trackers[n])];
       add_vector(position_addresses_[n], to_unity(p.position));

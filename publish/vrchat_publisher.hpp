@@ -13,6 +13,10 @@
 // eyes: VRChat aligns the OSC space onto the avatar's head bone with it) and, when
 // enabled, /tracking/trackers/head/rotation as yaw only (0, yaw, 0), which VRChat lerps
 // slowly; both are optional (head_position, head_rotation).
+//
+// A tick whose body is not valid (a device lost) is not sent: VRChat cannot be told that a
+// tracker is untracked, so it pauses instead of showing a body guessed from a lost
+// device's last pose.
 #pragma once
 
 #include <memory>

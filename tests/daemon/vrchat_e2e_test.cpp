@@ -138,7 +138,11 @@ TEST(DaemonVrchat, TrackersComeBackAsTheEstimateAndStopWithVrchat) {
   // in VRChat's frame: hips and feet to a millimetre, every tracker's rotation too.
   std::vector<nlohmann::json> estimated;
   std::istringstream lines(read(ticks_path));
-  for (std::string line; std::getline(lines, line);) estimated.push_back(nlohmann::json::parse(line));
+  // Only ticks with every device tracked go to VRChat.
+  for (std::string line; std::getline(lines, line);) {
+    auto tick = nlohmann::json::parse(line);
+    if (tick["valid"].get<bool>()) estimated.push_back(std::move(tick));
+  }
   ASSERT_EQ(estimated.size(), ticks.size());
   const std::vector<Joint> trackers = default_vrchat_trackers();
   double worst_mm = 0.0, worst_deg = 0.0;

@@ -264,6 +264,24 @@ TEST(VrchatPublisher, SendsSlimeVrsTrackerMapAndTheHead) {
   EXPECT_NEAR(yaw->args[2].f, 0, 1e-6);
 }
 
+// VRChat cannot be told a tracker is untracked: a tick with a lost device is not sent.
+TEST(VrchatPublisher, SendsNothingForABodyThatIsNotValid) {
+  testing::UdpReceiver rx;
+  auto p = create_vrchat_publisher({"127.0.0.1", rx.port(), {}, true, false});
+  ASSERT_TRUE(p);
+  const Skeleton s = Skeleton::standard();
+  TrackerTick lost = tick_of(s, MotionFrame{});
+  lost.body.valid = false;
+  p.value()->publish(lost, PublishContext{&s, false, 0});
+  TrackerTick tracked = tick_of(s, MotionFrame{});
+  tracked.body.world[0].position.x() = 0.25;
+  p.value()->publish(tracked, PublishContext{&s, false, 0});
+  const auto all = receive_all(rx, 1, 1500);  // the first datagram is the valid tick's
+  ASSERT_NE(find(all, "/tracking/trackers/1/position"), nullptr);
+  EXPECT_NEAR(find(all, "/tracking/trackers/1/position")->args[0].f, -0.25, 1e-6);
+  EXPECT_EQ(p.value()->stats().ticks, 1u);
+}
+
 TEST(VrchatPublisher, TakesAChosenSetAndRefusesMoreThanEight) {
   testing::UdpReceiver rx;
   auto p = create_vrchat_publisher({"127.0.0.1", rx.port(), {Joint::left_wrist, Joint::pelvis}, false, false});
