@@ -16,10 +16,10 @@ bool is_shipped_model_name(const std::string& name) {
 
 namespace {
 
-// PREFIX/share/sparsebody/weights for a file installed as PREFIX/bin/X or PREFIX/lib/X.
-std::string installed_weights_beside(const std::filesystem::path& file) {
+// The installed weights beside `file`, `relative` to its folder ("" when none are there).
+std::string installed_weights(const std::filesystem::path& file, const char* relative) {
   std::error_code ec;
-  const auto dir = file.parent_path().parent_path() / "share" / "sparsebody" / "weights";
+  const auto dir = (file.parent_path() / relative).lexically_normal();
   return std::filesystem::is_directory(dir, ec) ? dir.string() : std::string{};
 }
 
@@ -27,17 +27,17 @@ std::string installed_weights_beside(const std::filesystem::path& file) {
 
 std::string model_dir() {
   if (const char* d = std::getenv("SPARSEBODY_MODEL_DIR")) return d;
-  // The file this code was loaded from: libsparsebody.so in another program, else (dladdr
-  // names no shared object for the main program's code) the running binary.
-  Dl_info self{};
-  if (dladdr(reinterpret_cast<void*>(&model_dir), &self) != 0 && self.dli_fname != nullptr &&
-      self.dli_fname[0] == '/') {
-    if (auto dir = installed_weights_beside(self.dli_fname); !dir.empty()) return dir;
-  }
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  // The file this code was loaded from: libsparsebody.so in another program (its libdir),
+  // else the running binary (its bindir).
+  Dl_info self{};
+  if (dladdr(reinterpret_cast<void*>(&model_dir), &self) != 0 && self.dli_fname != nullptr &&
+      self.dli_fname[0] == '/' && std::filesystem::path(self.dli_fname) != exe) {
+    if (auto dir = installed_weights(self.dli_fname, SPARSEBODY_LIB_TO_WEIGHTS); !dir.empty()) return dir;
+  }
   if (!ec)
-    if (auto dir = installed_weights_beside(exe); !dir.empty()) return dir;
+    if (auto dir = installed_weights(exe, SPARSEBODY_BIN_TO_WEIGHTS); !dir.empty()) return dir;
   return SPARSEBODY_DEFAULT_MODEL_DIR;
 }
 

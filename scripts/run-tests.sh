@@ -15,6 +15,8 @@ if [ "$(id -u)" -eq 0 ] && ! avahi-daemon --check 2> /dev/null; then
   [ -S /run/dbus/system_bus_socket ] || dbus-daemon --system --fork || true
   avahi-daemon --daemonize --no-chroot || echo "run-tests: could not start avahi-daemon" >&2
 fi
+# With a daemon running, the mDNS tests must not skip.
+if avahi-daemon --check 2> /dev/null; then export SPARSEBODY_REQUIRE_AVAHI=1; fi
 jobs="$(nproc)"
 # Line tables only (-g1, as the asan preset has): enough for every backtrace and sanitizer
 # report to name file and line, and quicker to build on these 2-core machines than full

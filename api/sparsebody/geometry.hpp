@@ -1,6 +1,7 @@
-// Plain geometry of the API (no Eigen in the public headers, so a program builds against
-// them with any flags). The world frame is the input samples' frame: right-handed, Y up,
-// metres. Quaternions are unit, Hamilton, stored w first as in the device log.
+// Plain geometry of the API: no Eigen in the public headers, so a program's own Eigen (or
+// none), its -march and its alignment settings never meet the library's. The world frame is the
+// input samples' frame: right-handed, Y up, metres. Quaternions are unit, Hamilton, stored w first
+// as in the device log.
 #pragma once
 
 namespace sparsebody::api {

@@ -38,7 +38,8 @@ struct OscInputCounts {
       d << sep << "unknown " << unknown;
       sep = ", ";
     }
-    if (malformed > 0) d << sep << "malformed " << malformed << " (" << to_string(last_malformed) << ")";
+    if (malformed > 0)
+      d << sep << "malformed " << malformed << " (" << to_string(last_malformed) << ")";
   }
 };
 

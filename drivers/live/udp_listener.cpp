@@ -21,17 +21,20 @@ constexpr int kMaxDatagramsPerPump = 256;     // then back to the reader loop (s
 
 std::string hint_for(const boost::system::error_code& ec, const UdpListenerWords& words) {
   switch (ec.value()) {
-    case EADDRINUSE: return std::string(words.in_use);
+    case EADDRINUSE:
+      return std::string(words.in_use);
     case EADDRNOTAVAIL:
       return "this machine has no such address: use 127.0.0.1 (this machine only), 0.0.0.0 (every "
              "interface) or one of its own addresses";
-    case EACCES: return "ports below 1024 need privileges: use one above 1023";
-    default: return "check the host and port";
+    case EACCES:
+      return "ports below 1024 need privileges: use one above 1023";
+    default:
+      return "check the host and port";
   }
 }
 
-Result<udp::endpoint> resolve_address(asio::io_context& io, const std::string& host, std::uint16_t port,
-                              const UdpListenerWords& words) {
+Result<udp::endpoint> resolve_address(asio::io_context& io, const std::string& host,
+                                      std::uint16_t port, const UdpListenerWords& words) {
   boost::system::error_code ec;
   udp::resolver resolver(io);
   const auto found = resolver.resolve(host, std::to_string(port),
@@ -45,13 +48,13 @@ Result<udp::endpoint> resolve_address(asio::io_context& io, const std::string& h
   return found.begin()->endpoint();
 }
 
-Result<udp::socket> bind_socket(asio::io_context& io, const udp::endpoint& where, const std::string& named,
-                         const UdpListenerWords& words) {
+Result<udp::socket> bind_socket(asio::io_context& io, const udp::endpoint& where,
+                                const std::string& named, const UdpListenerWords& words) {
   boost::system::error_code ec;
   udp::socket s(io);
   const auto fail = [&](std::string_view what) -> Error {
-    return Error{"cannot " + std::string(what) + " for " + std::string(words.what) + " on " + named +
-                 ": " + ec.message() + "; " + hint_for(ec, words)};
+    return Error{"cannot " + std::string(what) + " for " + std::string(words.what) + " on " +
+                 named + ": " + ec.message() + "; " + hint_for(ec, words)};
   };
   if (s.open(where.protocol(), ec); ec) return fail("open a UDP socket");
   using reuse_port = asio::detail::socket_option::boolean<SOL_SOCKET, SO_REUSEPORT>;
@@ -115,8 +118,9 @@ Result<UdpListener> open_udp_listener(const std::string& host, std::uint16_t por
   if (!socket) return socket.error();
   boost::system::error_code ec;
   p->local = socket.value().local_endpoint(ec);
-  if (ec) return Error{"cannot read the address of the socket for " + std::string(words.what) + " (" +
-                       named + "): " + ec.message()};
+  if (ec)
+    return Error{"cannot read the address of the socket for " + std::string(words.what) + " (" +
+                 named + "): " + ec.message()};
   p->local_text = endpoint_text(p->local);
   p->bound.emplace(std::move(socket).value());
 

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
@@ -156,10 +157,9 @@ class Connection : public std::enable_shared_from_this<Connection> {
     parser_.emplace();
     parser_->header_limit(kMaxRequestBytes);
     stream_.expires_after(kRequestTimeout);
-    http::async_read(stream_, buffer_, *parser_,
-                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                       self->on_read(ec);
-                     });
+    http::async_read(
+        stream_, buffer_, *parser_,
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
   }
 
  private:
@@ -174,10 +174,11 @@ class Connection : public std::enable_shared_from_this<Connection> {
     response_ = answer(*shared_, parser_->get(), local_ip);
     ++shared_->requests;
     stream_.expires_after(kRequestTimeout);
-    http::async_write(stream_, response_, [self = shared_from_this()](beast::error_code e, std::size_t) {
-      if (e || !self->response_.keep_alive()) return self->close();
-      self->read();
-    });
+    http::async_write(stream_, response_,
+                      [self = shared_from_this()](beast::error_code e, std::size_t) {
+                        if (e || !self->response_.keep_alive()) return self->close();
+                        self->read();
+                      });
   }
 
   void close() {
@@ -210,15 +211,24 @@ class Service final : public OscQueryService {
     const std::string named = o.host + ":" + std::to_string(o.port);
     boost::system::error_code ec;
     tcp::resolver resolver(io_);
-    const auto found = resolver.resolve(o.host, std::to_string(o.port),
-                                        tcp::resolver::passive | tcp::resolver::numeric_service, ec);
+    const auto found =
+        resolver.resolve(o.host, std::to_string(o.port),
+                         tcp::resolver::passive | tcp::resolver::numeric_service, ec);
     if (ec || found.empty())
       return Error{"cannot serve OSCQuery on " + named + ": " +
                    (ec ? ec.message() : std::string("no address")) +
                    "; give an IP address of this machine (127.0.0.1, 0.0.0.0)"};
-    const tcp::endpoint where = found.begin()->endpoint();
+    // As the OSC port does (drivers/live/udp_listener): IPv4 where the name has both, so
+    // that HOST_INFO's address and this one agree.
+    tcp::endpoint where = found.begin()->endpoint();
+    for (const auto& e : found)
+      if (e.endpoint().address().is_v4()) {
+        where = e.endpoint();
+        break;
+      }
     const auto fail = [&](std::string_view what) -> Error {
-      return Error{"cannot " + std::string(what) + " for OSCQuery on " + named + ": " + ec.message() +
+      return Error{"cannot " + std::string(what) + " for OSCQuery on " + named + ": " +
+                   ec.message() +
                    (ec.value() == EADDRINUSE ? "; another program serves there: choose another "
                                                "http_port, or 0 for any free one"
                                              : "")};
@@ -226,13 +236,24 @@ class Service final : public OscQueryService {
     if (acceptor_.open(where.protocol(), ec); ec) return fail("open a TCP socket");
     // As the OSC port: a reload starts the next session before it stops this one.
     using reuse_port = asio::detail::socket_option::boolean<SOL_SOCKET, SO_REUSEPORT>;
-    if (acceptor_.set_option(tcp::acceptor::reuse_address(true), ec); ec) return fail("set SO_REUSEADDR");
+    if (acceptor_.set_option(tcp::acceptor::reuse_address(true), ec); ec)
+      return fail("set SO_REUSEADDR");
     if (acceptor_.set_option(reuse_port(true), ec); ec) return fail("set SO_REUSEPORT");
     if (acceptor_.bind(where, ec); ec) return fail("listen");
     if (acceptor_.listen(asio::socket_base::max_listen_connections, ec); ec) return fail("listen");
     port_ = acceptor_.local_endpoint(ec).port();
     accept();
-    thread_ = std::thread([this] { io_.run(); });
+    thread_ = std::thread([this] {
+      // A handler that throws (memory running out) costs that request, not the daemon.
+      for (;;) {
+        try {
+          io_.run();
+          return;
+        } catch (const std::exception&) {
+          ++shared_->refused;
+        }
+      }
+    });
     return Ok{};
   }
 
@@ -247,13 +268,19 @@ class Service final : public OscQueryService {
   void accept() {
     acceptor_.async_accept([this](boost::system::error_code ec, tcp::socket socket) {
       if (ec == asio::error::operation_aborted) return;
-      if (!ec) {
-        if (shared_->connections.load() >= kMaxConnections) {
-          ++shared_->refused;
-          socket.close(ec);
-        } else {
-          std::make_shared<Connection>(std::move(socket), shared_)->read();
-        }
+      if (ec) {  // out of file descriptors, say: try again shortly rather than spin
+        ++shared_->refused;
+        retry_.expires_after(std::chrono::milliseconds(100));
+        retry_.async_wait([this](boost::system::error_code e) {
+          if (!e) accept();
+        });
+        return;
+      }
+      if (shared_->connections.load() >= kMaxConnections) {
+        ++shared_->refused;
+        socket.close(ec);
+      } else {
+        std::make_shared<Connection>(std::move(socket), shared_)->read();
       }
       accept();
     });
@@ -262,13 +289,15 @@ class Service final : public OscQueryService {
   std::shared_ptr<Shared> shared_;
   asio::io_context io_{1};
   tcp::acceptor acceptor_;
+  asio::steady_timer retry_{io_};
   std::uint16_t port_ = 0;
   std::thread thread_;  // last: runs once the rest is built
 };
 
 }  // namespace
 
-std::string oscquery_node_json(const std::vector<OscQueryMethod>& methods, const std::string& path) {
+std::string oscquery_node_json(const std::vector<OscQueryMethod>& methods,
+                               const std::string& path) {
   const TreeNode tree = build_tree(methods);
   const TreeNode* node = find_node(tree, path);
   return node == nullptr ? std::string() : node_json(*node).dump();

@@ -25,8 +25,8 @@ struct OscQueryMethod {
 };
 
 struct OscQueryOptions {
-  std::string host = "127.0.0.1";  // the HTTP server's address: 0.0.0.0 for the LAN
-  std::uint16_t port = 0;          // 0: any free port (port() says which)
+  std::string host = "127.0.0.1";   // the HTTP server's address: 0.0.0.0 for the LAN
+  std::uint16_t port = 0;           // 0: any free port (port() says which)
   std::string name = "sparsebody";  // HOST_INFO's NAME
   // HOST_INFO's OSC_IP and OSC_PORT: where the methods are received. An empty osc_ip is the
   // address each request came in on (right for a server on 0.0.0.0 reached over the LAN).
@@ -38,7 +38,7 @@ struct OscQueryOptions {
 struct OscQueryStats {
   std::uint64_t requests = 0;  // answered, any status
   std::uint64_t not_found = 0;
-  std::uint64_t refused = 0;  // malformed, too large, too slow, a method other than GET/HEAD
+  std::uint64_t refused = 0;    // malformed, too large, too slow, a method other than GET/HEAD
   std::uint64_t host_info = 0;  // ?HOST_INFO answered: a client is looking
 };
 

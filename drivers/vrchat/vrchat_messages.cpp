@@ -9,11 +9,16 @@ namespace sparsebody {
 
 std::string_view to_string(VrchatRefusal r) noexcept {
   switch (r) {
-    case VrchatRefusal::none: return "none";
-    case VrchatRefusal::bad_arguments: return "arguments not 6 f";
-    case VrchatRefusal::not_finite: return "NaN or infinity";
-    case VrchatRefusal::too_far: return "position over 10 km";
-    case VrchatRefusal::bad_angle: return "angle over 3600 degrees";
+    case VrchatRefusal::none:
+      return "none";
+    case VrchatRefusal::bad_arguments:
+      return "arguments not 6 f";
+    case VrchatRefusal::not_finite:
+      return "NaN or infinity";
+    case VrchatRefusal::too_far:
+      return "position over 10 km";
+    case VrchatRefusal::bad_angle:
+      return "angle over 3600 degrees";
   }
   return "?";
 }
@@ -46,7 +51,8 @@ VrchatDecodeResult decode_vrchat_message(const OscMessage& message, DeviceRole& 
   const Vec3 p_unity(v[0], v[1], v[2]);
   if (p_unity.norm() > kVrchatMaxDistanceM) return {VrchatDecode::refused, VrchatRefusal::too_far};
   for (std::size_t a = 3; a < 6; ++a)
-    if (std::abs(v[a]) > kVrchatMaxAngleDeg) return {VrchatDecode::refused, VrchatRefusal::bad_angle};
+    if (std::abs(v[a]) > kVrchatMaxAngleDeg)
+      return {VrchatDecode::refused, VrchatRefusal::bad_angle};
   const Quat q_unity = unity_quaternion_from_euler_degrees(Vec3(v[3], v[4], v[5]));
   role = found;
   pose = from_unity(Pose{p_unity, q_unity});

@@ -24,9 +24,10 @@ constexpr UdpListenerWords kWords{
     "or set port = 0 for any free port (VRChat finds it through OSCQuery)"};
 
 std::vector<OscQueryMethod> vrchat_methods() {
-  return {{std::string(kVrchatHeadPose), "ffffff", "headset: position (m), Unity Euler angles (deg)"},
-          {std::string(kVrchatLeftWristPose), "ffffff", "left controller"},
-          {std::string(kVrchatRightWristPose), "ffffff", "right controller"}};
+  return {
+      {std::string(kVrchatHeadPose), "ffffff", "headset: position (m), Unity Euler angles (deg)"},
+      {std::string(kVrchatLeftWristPose), "ffffff", "left controller"},
+      {std::string(kVrchatRightWristPose), "ffffff", "right controller"}};
 }
 
 // The OSCQuery service and its announcement, the counters: everything that outlives one
@@ -47,8 +48,7 @@ struct VrchatState {
   std::uint64_t changes(TimeNs now) const noexcept {
     const bool silent = datagrams > 0 && now - last_datagram > kSilentAfterNs;
     // Silent: the detail's seconds count up.
-    return datagrams + counts.total() +
-           (oscquery ? oscquery->stats().host_info : 0) +
+    return datagrams + counts.total() + (oscquery ? oscquery->stats().host_info : 0) +
            (silent ? static_cast<std::uint64_t>((now - last_datagram) / 1'000'000'000) << 40 : 0) +
            (mdns && mdns->announced() ? 1ULL << 62 : 0);
   }
@@ -74,9 +74,10 @@ class VrchatReader final : public DatagramReader {
     d.clear();
     const std::uint64_t asked = s.oscquery ? s.oscquery->stats().host_info : 0;
     if (s.datagrams == 0) {
-      d << (asked > 0 ? "VRChat found us, no poses yet (in VRChat: Tracking & IK, allow sending head "
-                        "and wrist data)"
-                      : "waiting for VRChat (enable OSC in its action menu)");
+      d << (asked > 0
+                ? "VRChat found us, no poses yet (in VRChat: Tracking & IK, allow sending head "
+                  "and wrist data)"
+                : "waiting for VRChat (enable OSC in its action menu)");
     } else if (t - s.last_datagram > kSilentAfterNs) {
       d << "VRChat silent for " << static_cast<std::uint64_t>((t - s.last_datagram) / 1'000'000'000)
         << " s (left the game, OSC off?)";
@@ -109,9 +110,15 @@ class VrchatReader final : public DatagramReader {
           ++s.poses;
           sink.push(DeviceSample{t, role, pose});
           return;
-        case VrchatDecode::ignored: ++s.counts.ignored; return;
-        case VrchatDecode::unknown: ++s.counts.unknown; break;
-        case VrchatDecode::refused: s.counts.refuse(r.why); break;
+        case VrchatDecode::ignored:
+          ++s.counts.ignored;
+          return;
+        case VrchatDecode::unknown:
+          ++s.counts.unknown;
+          break;
+        case VrchatDecode::refused:
+          s.counts.refuse(r.why);
+          break;
       }
       bad = true;
     });
@@ -147,9 +154,12 @@ Result<std::unique_ptr<DeviceSource>> create_vrchat_source(const VrchatSourceOpt
   auto service = OscQueryService::start(q);
   if (!service) return service.error();
   state.oscquery = std::move(service.value());
+  // Listening on loopback only: announced at 127.0.0.1, or a VRChat on this machine that
+  // resolves the machine's LAN address would be refused.
   if (options.advertise)
-    state.mdns = MdnsAnnouncer::start(options.name, {{"_oscjson._tcp", state.oscquery->port()},
-                                                     {"_osc._udp", local.port()}});
+    state.mdns = MdnsAnnouncer::start(
+        options.name, {{"_oscjson._tcp", state.oscquery->port()}, {"_osc._udp", local.port()}},
+        local.address().is_loopback() ? "127.0.0.1" : "");
 
   SourceInfo info;
   info.kind = "vrchat";

@@ -33,8 +33,8 @@ struct VrchatSourceOptions {
   // Where the OSC port and the OSCQuery service listen: 127.0.0.1 for a VRChat on this
   // machine, 0.0.0.0 (or this machine's LAN address) for one on a standalone headset.
   std::string host = "127.0.0.1";
-  std::uint16_t osc_port = 0;   // 0: any free port (announced, so VRChat finds it)
-  std::uint16_t http_port = 0;  // 0: any free port
+  std::uint16_t osc_port = 0;       // 0: any free port (announced, so VRChat finds it)
+  std::uint16_t http_port = 0;      // 0: any free port
   std::string name = "sparsebody";  // the mDNS instance and HOST_INFO's NAME
   bool advertise = true;            // announce over mDNS (avahi-daemon)
   // VRChat's tracking space, converted to ours: identity.

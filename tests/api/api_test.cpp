@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -60,7 +61,9 @@ TEST(Api, VersionIsTheSourceTreesVersionFile) {
   file.erase(file.find_last_not_of(" \n") + 1);
   EXPECT_EQ(std::string(api::version()), file);
   EXPECT_EQ(std::string(SPARSEBODY_VERSION_STRING), file);
-  EXPECT_EQ(shipped_model().info().written_by, file);
+  // The shipped weights record the version that exported them (not necessarily this one).
+  EXPECT_TRUE(std::regex_match(shipped_model().info().written_by, std::regex(R"(\d+\.\d+\.\d+)")))
+      << shipped_model().info().written_by;
 }
 
 TEST(Api, LoadsShippedModelsByNameAndRefusesWhatIsNotOne) {

@@ -60,12 +60,15 @@ if cmake -S "$stage/newer" -B "$stage/newer/build" -DCMAKE_PREFIX_PATH="$prefix"
 fi
 
 # One version everywhere: VERSION, both tools, pkg-config (above), the library (the example
-# prints it) and the shipped weights' metadata.
+# prints it); the shipped weights record the version that exported them.
 version="$(cat "$source/VERSION")"
 [ "$("$prefix/bin/sparsebody" --version)" = "sparsebody $version" ] || { echo "sparsebody --version is not $version"; exit 1; }
 [ "$("$prefix/bin/sparsebodyd" --version)" = "sparsebodyd $version" ] || { echo "sparsebodyd --version is not $version"; exit 1; }
-env -u SPARSEBODY_MODEL_DIR "$prefix/bin/sparsebody" model-info --model sparsebody | grep -q "exported by sparsebody $version" \
-  || { echo "the installed weights do not record version $version"; exit 1; }
+# (Output captured first: grep -q exits at its first match, and the writer's SIGPIPE would
+# fail the pipeline under pipefail.)
+info="$(env -u SPARSEBODY_MODEL_DIR "$prefix/bin/sparsebody" model-info --model sparsebody)"
+grep -Eq "exported by sparsebody [0-9]+\.[0-9]+\.[0-9]+" <<< "$info" \
+  || { echo "the installed weights do not record the version that exported them: $info"; exit 1; }
 
 "$prefix/bin/sparsebody" demo --seconds 8 --out-dir "$stage/demo" > /dev/null
 log="$stage/demo/walk_and_reach_devices.csv"
@@ -74,8 +77,9 @@ echo "$out"
 case "$out" in *"sparsebody $version, model sparsebody"*": pass") ;; *) echo "unexpected: $out"; exit 1 ;; esac
 env -u SPARSEBODY_MODEL_DIR "$stage/by-pkg-config" "$log" > /dev/null
 # It runs on the staged library, and that library found the staged weights by name.
-ldd "$stage/example/replay_check" | grep -q "$prefix/$libdir/libsparsebody.so" \
-  || { echo "the example does not load the installed library:"; ldd "$stage/example/replay_check"; exit 1; }
+libs="$(ldd "$stage/example/replay_check")"
+grep -q "$prefix/$libdir/libsparsebody.so" <<< "$libs" \
+  || { echo "the example does not load the installed library:"; echo "$libs"; exit 1; }
 env -u SPARSEBODY_MODEL_DIR "$stage/example/replay_check" "$log" "$prefix/share/sparsebody/weights/lstm.safetensors" > /dev/null
 # It fails when the check fails: a log whose devices are all on the floor.
 awk -F, 'NR == 1 || $2 != "head" { print; next } { $4 = 0.3; print }' OFS=, "$log" > "$stage/low.csv"

@@ -82,7 +82,8 @@ inline std::vector<DumpLine> parse_oscdump(const std::string& text) {
 class Dump {
  public:
   Dump(const std::filesystem::path& dir, const std::string& name)
-      : port_(free_udp_port()), out_(dir / (name + ".txt")),
+      : port_(free_udp_port()),
+        out_(dir / (name + ".txt")),
         process_({"oscdump", "-L", std::to_string(port_)}, out_.string(),
                  (dir / (name + ".err")).string()) {
     std::this_thread::sleep_for(100ms);  // bound before anything is sent
@@ -108,7 +109,8 @@ inline nlohmann::json status_of(const std::string& socket) {
 struct Daemon {
   Daemon(const testing::TempDir& dir, const std::string& config,
          std::vector<std::pair<std::string, std::string>> env = {})
-      : config_path(dir.path() / "sparsebodyd.toml"), log(dir.path() / "daemon.log"),
+      : config_path(dir.path() / "sparsebodyd.toml"),
+        log(dir.path() / "daemon.log"),
         socket((dir.path() / "status.sock").string()) {
     write(config_path, config);
     env.push_back({"STATE_DIRECTORY", (dir.path() / "state").string()});
@@ -117,7 +119,8 @@ struct Daemon {
         (dir.path() / "daemon.out").string(), log.string(), env);
   }
   bool serving() {
-    return testing::eventually([&] { return status_of(socket).is_object() || !process->running(); }, 10s) &&
+    return testing::eventually([&] { return status_of(socket).is_object() || !process->running(); },
+                               10s) &&
            process->running();
   }
   std::filesystem::path config_path, log;

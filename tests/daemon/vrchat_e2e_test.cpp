@@ -8,10 +8,12 @@
 #include <gtest/gtest.h>
 #include <lo/lo.h>
 
+#include <algorithm>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <regex>
 
 #include "core/unity_frame.hpp"
@@ -26,22 +28,23 @@ using namespace daemon_test;
 namespace beast = boost::beast;
 namespace http = beast::http;
 
-
-// The OSCQuery port of the daemon's service as mDNS announces it; 0 when no avahi-daemon
-// answers here.
-std::uint16_t browse_oscquery_port(const std::string& instance_prefix) {
+// The ports of the OSCQuery services mDNS announces as "sparsebody" (or avahi's "sparsebody
+// #2" ...) at 127.0.0.1; empty when no avahi-daemon answers here.
+std::vector<std::uint16_t> browse_oscquery_ports() {
   FILE* p = ::popen("timeout 10 avahi-browse -rpt _oscjson._tcp 2>/dev/null", "r");
-  if (p == nullptr) return 0;
+  if (p == nullptr) return {};
   char line[1024];
-  std::uint16_t port = 0;
-  // "=;lo;IPv4;sparsebody;_oscjson._tcp;local;host.local;127.0.0.1;PORT;"
-  const std::regex resolved("^=;[^;]*;IPv4;" + instance_prefix + "[^;]*;_oscjson\\._tcp;[^;]*;[^;]*;[^;]*;(\\d+);");
+  std::vector<std::uint16_t> ports;
+  // "=;lo;IPv4;sparsebody;_oscjson._tcp;local;host-sparsebody.local;127.0.0.1;PORT;"
+  const std::regex resolved(
+      R"(^=;[^;]*;IPv4;sparsebody(\\032#\d+)?;_oscjson\._tcp;[^;]*;[^;]*;127\.0\.0\.1;(\d+);)");
   while (std::fgets(line, sizeof line, p) != nullptr) {
     std::cmatch m;
-    if (std::regex_search(line, m, resolved)) port = static_cast<std::uint16_t>(std::stoi(m[1]));
+    if (std::regex_search(line, m, resolved))
+      ports.push_back(static_cast<std::uint16_t>(std::stoi(m[2])));
   }
   ::pclose(p);
-  return port;
+  return ports;
 }
 
 // VRChat's side: a bundle a headset sample with the newest of each wrist, paced in real time.
@@ -83,12 +86,15 @@ std::vector<TrackerTickDump> tracker_ticks(const std::vector<DumpLine>& lines) {
   for (const auto& l : lines) {
     if (l.address == "/tracking/trackers/1/position") ticks.emplace_back();
     if (ticks.empty() || l.args.size() != 3) continue;
-    ticks.back().vectors[l.address] = Vec3(std::stod(l.args[0]), std::stod(l.args[1]), std::stod(l.args[2]));
+    ticks.back().vectors[l.address] =
+        Vec3(std::stod(l.args[0]), std::stod(l.args[1]), std::stod(l.args[2]));
   }
   return ticks;
 }
 
-Vec3 vec3(const nlohmann::json& a) { return Vec3(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()); }
+Vec3 vec3(const nlohmann::json& a) {
+  return Vec3(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+}
 Quat quat(const nlohmann::json& a) {
   return Quat(a[0].get<double>(), a[1].get<double>(), a[2].get<double>(), a[3].get<double>());
 }
@@ -97,8 +103,10 @@ TEST(DaemonVrchat, TrackersComeBackAsTheEstimateAndStopWithVrchat) {
   testing::TempDir dir;
   Dump vrchat(dir.path(), "vrchat");  // VRChat's OSC input (9000 in the game)
   const std::string ticks_path = (dir.path() / "ticks.jsonl").string();
-  Daemon daemon(dir, daemon_section(dir) + "[[source]]\nkind = \"vrchat\"\n"
-                         "[[publish]]\nkind = \"vrchat\"\nport = " + std::to_string(vrchat.port()) +
+  Daemon daemon(dir, daemon_section(dir) +
+                         "[[source]]\nkind = \"vrchat\"\n"
+                         "[[publish]]\nkind = \"vrchat\"\nport = " +
+                         std::to_string(vrchat.port()) +
                          "\n[[publish]]\nkind = \"json\"\npath = \"" + ticks_path + "\"\n");
   ASSERT_TRUE(daemon.serving()) << read(daemon.log);
 
@@ -106,10 +114,14 @@ TEST(DaemonVrchat, TrackersComeBackAsTheEstimateAndStopWithVrchat) {
   auto status = status_of(daemon.socket);
   const std::string name = status["sources"][0].value("name", "");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(name, m, std::regex(R"(OSCQuery http://127\.0\.0\.1:(\d+))"))) << status.dump(2);
+  ASSERT_TRUE(std::regex_search(name, m, std::regex(R"(OSCQuery http://127\.0\.0\.1:(\d+))")))
+      << status.dump(2);
   const auto http_port = static_cast<std::uint16_t>(std::stoi(m[1]));
-  if (const std::uint16_t announced = browse_oscquery_port("sparsebody"); announced != 0)
-    EXPECT_EQ(announced, http_port) << "mDNS announces another port than the status names";
+  if (const auto announced = browse_oscquery_ports(); !announced.empty())
+    EXPECT_NE(std::find(announced.begin(), announced.end(), http_port), announced.end())
+        << "mDNS does not announce the port the status names at 127.0.0.1";
+  else if (std::getenv("SPARSEBODY_REQUIRE_AVAHI") != nullptr)
+    ADD_FAILURE() << "no avahi-daemon answered, and SPARSEBODY_REQUIRE_AVAHI is set";
   else
     std::cout << "no avahi-daemon answered: the OSCQuery port is taken from the status\n";
   const auto tree = testing::get_json(http_port, "/tracking/vrsystem");
@@ -122,11 +134,15 @@ TEST(DaemonVrchat, TrackersComeBackAsTheEstimateAndStopWithVrchat) {
   send_like_vrchat(osc_port, simulate_devices(make_demo_motion(4.0, 60.0), sim));
 
   // VRChat stops: the status says so and the trackers stop, rather than freeze mid-air.
-  ASSERT_TRUE(testing::eventually([&] {
-    const auto s = status_of(daemon.socket);
-    return s.is_object() && s["sources"][0].value("detail", "").find("VRChat silent for") != std::string::npos &&
-           s.value("silent_ticks", 0) > 0;
-  }, 5s)) << status_of(daemon.socket).dump(2);
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        const auto s = status_of(daemon.socket);
+        return s.is_object() &&
+               s["sources"][0].value("detail", "").find("VRChat silent for") != std::string::npos &&
+               s.value("silent_ticks", 0) > 0;
+      },
+      5s))
+      << status_of(daemon.socket).dump(2);
   const std::size_t before = tracker_ticks(vrchat.lines()).size();
   std::this_thread::sleep_for(500ms);
   const auto ticks = tracker_ticks(vrchat.lines());
@@ -160,7 +176,9 @@ TEST(DaemonVrchat, TrackersComeBackAsTheEstimateAndStopWithVrchat) {
       worst_deg = std::max(worst_deg, got.angularDistance(quat(joint["rotation"])) * 180.0 / M_PI);
     }
     EXPECT_LT((v.at("/tracking/trackers/head/position") -
-               to_unity(vec3(estimated[t]["joints"]["head"]["position"]))).norm(), 1e-3);
+               to_unity(vec3(estimated[t]["joints"]["head"]["position"])))
+                  .norm(),
+              1e-3);
   }
   EXPECT_LT(worst_mm, 1.0);
   EXPECT_LT(worst_deg, 0.01);

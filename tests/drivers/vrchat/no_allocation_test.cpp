@@ -1,7 +1,8 @@
 // The VRChat source allocates nothing per datagram: VRChat's pose bundles, refused poses,
 // ignored and unknown addresses and garbage, received, decoded and queued (and the health
-// detail redone, the OSCQuery and mDNS state included) while every malloc of every thread
-// is counted (tests/support/malloc_counter.hpp).
+// detail redone, the OSCQuery service's counts included) while every malloc of every
+// thread is counted (tests/support/malloc_counter.hpp). Without mDNS: avahi's thread
+// allocates as it pleases, and its state is read under a lock at most every 100 ms.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -46,13 +47,16 @@ TEST(VrchatRealTime, ADatagramAllocatesNothing) {
   const auto frame = [](float x) {
     lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
     lo_bundle_add_message(b, "/tracking/vrsystem/head/pose", six({x, 1.6f, 0, 5, 30, 0}));
-    lo_bundle_add_message(b, "/tracking/vrsystem/leftwrist/pose", six({x - 0.3f, 1, 0.2f, 0, 0, 90}));
-    lo_bundle_add_message(b, "/tracking/vrsystem/rightwrist/pose", six({x + 0.3f, 1, 0.2f, 0, 0, -90}));
+    lo_bundle_add_message(b, "/tracking/vrsystem/leftwrist/pose",
+                          six({x - 0.3f, 1, 0.2f, 0, 0, 90}));
+    lo_bundle_add_message(b, "/tracking/vrsystem/rightwrist/pose",
+                          six({x + 0.3f, 1, 0.2f, 0, 0, -90}));
     return testing::serialise(b);
   };
   std::vector<Bytes> datagrams = {frame(0.0f), frame(0.1f), frame(-0.1f)};
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  datagrams.push_back(testing::serialise(six({nan, 1, 0, 0, 0, 0}), "/tracking/vrsystem/head/pose"));
+  datagrams.push_back(
+      testing::serialise(six({nan, 1, 0, 0, 0, 0}), "/tracking/vrsystem/head/pose"));
   datagrams.push_back(testing::serialise(six({0, 0, 0, 0, 0, 0}), "/avatar/parameters/Viseme"));
   datagrams.push_back(testing::serialise(six({0, 0, 0, 0, 0, 0}), "/elsewhere"));
   datagrams.push_back(testing::bytes_of("garbage!!"));
@@ -60,14 +64,15 @@ TEST(VrchatRealTime, ADatagramAllocatesNothing) {
   std::size_t samples = 0;
 
   for (const Bytes& d : datagrams) ASSERT_TRUE(send.send(d));
-  ASSERT_TRUE(testing::eventually([&] { return source.health().reports >= datagrams.size(); }, 10s));
+  ASSERT_TRUE(
+      testing::eventually([&] { return source.health().reports >= datagrams.size(); }, 10s));
   while (source.read(monotonic_now(), out) > 0) {
   }
   std::this_thread::sleep_for(300ms);  // and the detail is redone once more
 
   const long probe = testing::allocations();
   void* (*volatile allocate)(std::size_t) = std::malloc;  // not optimised away
-  std::free(allocate(16));  // the counter itself works
+  std::free(allocate(16));                                // the counter itself works
   ASSERT_GT(testing::allocations(), probe);
 
   constexpr int kRounds = 300;

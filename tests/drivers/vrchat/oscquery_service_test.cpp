@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/write.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
@@ -112,7 +114,8 @@ TEST(OscQuery, SlowAndOversizedClientsDoNotHoldOthers) {
 
   tcp::socket big(io);
   big.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
-  const std::string header = "GET / HTTP/1.1\r\nHost: x\r\nX-Long: " + std::string(20000, 'a') + "\r\n\r\n";
+  const std::string header =
+      "GET / HTTP/1.1\r\nHost: x\r\nX-Long: " + std::string(20000, 'a') + "\r\n\r\n";
   boost::system::error_code ec;
   asio::write(big, asio::buffer(header), ec);
   EXPECT_TRUE(testing::eventually([&] { return service.value()->stats().refused >= 1; },
@@ -120,9 +123,54 @@ TEST(OscQuery, SlowAndOversizedClientsDoNotHoldOthers) {
   EXPECT_EQ(request(port, http::verb::get, "/?HOST_INFO").status, 200u);
 }
 
+TEST(OscQuery, HeadHasNoBodyAndARequestWithABodyIsRefused) {
+  auto service = OscQueryService::start(options());
+  ASSERT_TRUE(service) << service.error().message;
+  const std::uint16_t port = service.value()->port();
+  asio::io_context io;
+  beast::tcp_stream stream(io);
+  stream.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+  http::request<http::empty_body> head{http::verb::head, "/?HOST_INFO", 11};
+  http::write(stream, head);
+  beast::flat_buffer buffer;
+  http::response_parser<http::empty_body> parser;
+  parser.skip(true);  // a HEAD reply: the length of a body that is not there
+  http::read(stream, buffer, parser);
+  EXPECT_EQ(parser.get().result_int(), 200u);
+  EXPECT_GT(std::stoul(std::string(parser.get()[http::field::content_length])), 10u);
+
+  tcp::socket with_body(io);
+  with_body.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+  const std::string post = "GET / HTTP/1.1\r\nHost: x\r\nContent-Length: 5\r\n\r\nhello";
+  asio::write(with_body, asio::buffer(post));
+  std::array<char, 64> reply{};
+  boost::system::error_code ec;
+  EXPECT_EQ(with_body.read_some(asio::buffer(reply), ec), 0u);  // closed, no answer
+  EXPECT_TRUE(testing::eventually([&] { return service.value()->stats().refused >= 1; },
+                                  std::chrono::seconds(3)));
+}
+
+// A client that connects and never asks is closed after 5 s and counted.
+TEST(OscQuery, AnIdleClientIsClosedAfterFiveSeconds) {
+  auto service = OscQueryService::start(options());
+  ASSERT_TRUE(service) << service.error().message;
+  asio::io_context io;
+  tcp::socket idle(io);
+  idle.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), service.value()->port()));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::array<char, 64> reply{};
+  boost::system::error_code ec;
+  EXPECT_EQ(idle.read_some(asio::buffer(reply), ec), 0u);  // blocks until the server closes
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  EXPECT_GE(waited, std::chrono::seconds(4));
+  EXPECT_LT(waited, std::chrono::seconds(30));
+  EXPECT_EQ(service.value()->stats().refused, 1u);
+}
+
 TEST(OscQuery, APortInUseIsAnErrorThatSaysWhatToDo) {
   asio::io_context io;
-  tcp::acceptor taken(io, tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));  // no SO_REUSEPORT
+  tcp::acceptor taken(io,
+                      tcp::endpoint(asio::ip::make_address("127.0.0.1"), 0));  // no SO_REUSEPORT
   OscQueryOptions o = options();
   o.port = taken.local_endpoint().port();
   auto service = OscQueryService::start(o);
@@ -130,7 +178,8 @@ TEST(OscQuery, APortInUseIsAnErrorThatSaysWhatToDo) {
   EXPECT_NE(service.error().message.find("OSCQuery on 127.0.0.1:" + std::to_string(o.port)),
             std::string::npos)
       << service.error().message;
-  EXPECT_NE(service.error().message.find("http_port"), std::string::npos) << service.error().message;
+  EXPECT_NE(service.error().message.find("http_port"), std::string::npos)
+      << service.error().message;
 }
 
 }  // namespace

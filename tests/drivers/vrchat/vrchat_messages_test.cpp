@@ -24,7 +24,8 @@ std::vector<std::byte> message(const char* address, const char* types, std::vect
   }
   std::size_t size = 0;
   void* data = lo_message_serialise(m, address, nullptr, &size);
-  std::vector<std::byte> out(static_cast<const std::byte*>(data), static_cast<const std::byte*>(data) + size);
+  std::vector<std::byte> out(static_cast<const std::byte*>(data),
+                             static_cast<const std::byte*>(data) + size);
   std::free(data);
   lo_message_free(m);
   return out;
@@ -38,9 +39,8 @@ struct Decoded {
 
 Decoded decode(const std::vector<std::byte>& packet) {
   Decoded d;
-  const OscStatus s = read_osc_packet(packet, [&](const OscMessage& m) {
-    d.result = decode_vrchat_message(m, d.role, d.pose);
-  });
+  const OscStatus s = read_osc_packet(
+      packet, [&](const OscMessage& m) { d.result = decode_vrchat_message(m, d.role, d.pose); });
   EXPECT_TRUE(s.ok());
   return d;
 }
@@ -55,7 +55,8 @@ void expect_quat(const Quat& q, double w, double x, double y, double z) {
 }
 
 TEST(VrchatMessages, HeadPositionIsMirroredInX) {
-  const Decoded d = decode(message("/tracking/vrsystem/head/pose", "ffffff", {0.25f, 1.5f, -2.0f, 0, 0, 0}));
+  const Decoded d =
+      decode(message("/tracking/vrsystem/head/pose", "ffffff", {0.25f, 1.5f, -2.0f, 0, 0, 0}));
   ASSERT_EQ(d.result.what, VrchatDecode::pose);
   EXPECT_EQ(d.role, DeviceRole::head);
   EXPECT_NEAR(d.pose.position.x(), -0.25, 1e-6);
@@ -106,19 +107,26 @@ TEST(VrchatMessages, RoundTripsThePublishersEuler) {
 TEST(VrchatMessages, RefusesIgnoresAndCountsTheRest) {
   EXPECT_EQ(decode(message("/tracking/vrsystem/head/pose", "fffff", {0, 1, 0, 0, 0})).result.why,
             VrchatRefusal::bad_arguments);
-  EXPECT_EQ(decode(message("/tracking/vrsystem/head/pose", "fffffi", {0, 1, 0, 0, 0, 0})).result.why,
-            VrchatRefusal::bad_arguments);
-  EXPECT_EQ(decode(message("/tracking/vrsystem/head/pose", "ffffff", {NAN, 1, 0, 0, 0, 0})).result.why,
-            VrchatRefusal::not_finite);
-  EXPECT_EQ(decode(message("/tracking/vrsystem/head/pose", "ffffff", {2e4f, 1, 0, 0, 0, 0})).result.why,
-            VrchatRefusal::too_far);
-  EXPECT_EQ(decode(message("/tracking/vrsystem/head/pose", "ffffff", {0, 1, 0, 0, 5000, 0})).result.why,
-            VrchatRefusal::bad_angle);
+  EXPECT_EQ(
+      decode(message("/tracking/vrsystem/head/pose", "fffffi", {0, 1, 0, 0, 0, 0})).result.why,
+      VrchatRefusal::bad_arguments);
+  EXPECT_EQ(
+      decode(message("/tracking/vrsystem/head/pose", "ffffff", {NAN, 1, 0, 0, 0, 0})).result.why,
+      VrchatRefusal::not_finite);
+  EXPECT_EQ(
+      decode(message("/tracking/vrsystem/head/pose", "ffffff", {2e4f, 1, 0, 0, 0, 0})).result.why,
+      VrchatRefusal::too_far);
+  EXPECT_EQ(
+      decode(message("/tracking/vrsystem/head/pose", "ffffff", {0, 1, 0, 0, 5000, 0})).result.why,
+      VrchatRefusal::bad_angle);
   // Surplus arguments are ignored.
-  EXPECT_EQ(decode(message("/tracking/vrsystem/head/pose", "fffffff", {0, 1, 0, 0, 0, 0, 7})).result.what,
-            VrchatDecode::pose);
-  EXPECT_EQ(decode(message("/avatar/parameters/VelocityX", "f", {0.5f})).result.what, VrchatDecode::ignored);
-  EXPECT_EQ(decode(message("/tracking/vrsystem/pose", "f", {0.5f})).result.what, VrchatDecode::ignored);
+  EXPECT_EQ(
+      decode(message("/tracking/vrsystem/head/pose", "fffffff", {0, 1, 0, 0, 0, 0, 7})).result.what,
+      VrchatDecode::pose);
+  EXPECT_EQ(decode(message("/avatar/parameters/VelocityX", "f", {0.5f})).result.what,
+            VrchatDecode::ignored);
+  EXPECT_EQ(decode(message("/tracking/vrsystem/pose", "f", {0.5f})).result.what,
+            VrchatDecode::ignored);
   EXPECT_EQ(decode(message("/VMC/Ext/Hmd/Pos", "f", {0.5f})).result.what, VrchatDecode::unknown);
 }
 

@@ -12,6 +12,7 @@
 #include <boost/beast/http.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -37,12 +38,12 @@ struct Ports {
 // "VRChat on OSC 127.0.0.1:P, OSCQuery http://127.0.0.1:H"
 Ports ports_of(const std::string& name) {
   std::smatch m;
-  EXPECT_TRUE(std::regex_search(name, m, std::regex(R"(OSC [0-9.]+:(\d+), OSCQuery http://[0-9.]+:(\d+))")))
+  EXPECT_TRUE(
+      std::regex_search(name, m, std::regex(R"(OSC [0-9.]+:(\d+), OSCQuery http://[0-9.]+:(\d+))")))
       << name;
   if (m.size() < 3) return {};
   return {static_cast<std::uint16_t>(std::stoi(m[1])), static_cast<std::uint16_t>(std::stoi(m[2]))};
 }
-
 
 // One frame of VRChat's output: a timetagged bundle of the three poses (Unity's frame).
 testing::Bytes vrchat_frame(const std::array<Pose, kDeviceCount>& ours) {
@@ -62,7 +63,9 @@ testing::Bytes vrchat_frame(const std::array<Pose, kDeviceCount>& ours) {
   return testing::serialise(b);
 }
 
-std::string detail(const DeviceSource& s) { return std::string(s.health().detail.data()); }
+std::string detail(const DeviceSource& s) {
+  return std::string(s.health().detail.data());
+}
 
 TEST(VrchatSource, HostInfoNamesThePortThePosesArriveOn) {
   VrchatSourceOptions o;
@@ -76,14 +79,15 @@ TEST(VrchatSource, HostInfoNamesThePortThePosesArriveOn) {
 
   // What VRChat does: read the tree (it must hold /tracking/vrsystem), then HOST_INFO.
   const auto tree = testing::get_json(ports.http, "/");
-  EXPECT_EQ(tree["CONTENTS"]["tracking"]["CONTENTS"]["vrsystem"]["CONTENTS"]["rightwrist"]["CONTENTS"]
-                ["pose"]["TYPE"],
+  EXPECT_EQ(tree["CONTENTS"]["tracking"]["CONTENTS"]["vrsystem"]["CONTENTS"]["rightwrist"]
+                ["CONTENTS"]["pose"]["TYPE"],
             "ffffff")
       << tree.dump();
   const auto info = testing::get_json(ports.http, "/?HOST_INFO");
   EXPECT_EQ(info["OSC_IP"], "127.0.0.1");
   ASSERT_EQ(info["OSC_PORT"].get<int>(), ports.osc) << info.dump();
-  EXPECT_TRUE(testing::eventually([&] { return detail(source).find("VRChat found us") != std::string::npos; }, 5s))
+  EXPECT_TRUE(testing::eventually(
+      [&] { return detail(source).find("VRChat found us") != std::string::npos; }, 5s))
       << detail(source);
 
   const std::array<Pose, kDeviceCount> sent = {
@@ -93,18 +97,22 @@ TEST(VrchatSource, HostInfoNamesThePortThePosesArriveOn) {
   testing::UdpSender to(static_cast<std::uint16_t>(info["OSC_PORT"].get<int>()));
   for (int k = 0; k < 5; ++k) ASSERT_TRUE(to.send(vrchat_frame(sent)));
   std::vector<DeviceSample> got;
-  ASSERT_TRUE(testing::eventually([&] {
-    std::array<DeviceSample, 64> buffer;
-    while (const std::size_t n = source.read(monotonic_now(), buffer))
-      got.insert(got.end(), buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(n));
-    return got.size() >= 15;
-  }, 10s)) << got.size() << " samples; " << detail(source);
+  ASSERT_TRUE(testing::eventually(
+      [&] {
+        std::array<DeviceSample, 64> buffer;
+        while (const std::size_t n = source.read(monotonic_now(), buffer))
+          got.insert(got.end(), buffer.begin(), buffer.begin() + static_cast<std::ptrdiff_t>(n));
+        return got.size() >= 15;
+      },
+      10s))
+      << got.size() << " samples; " << detail(source);
   for (const DeviceSample& s : got) {
     const Pose& want = sent[index(s.device)];
     EXPECT_LT((s.pose.position - want.position).norm(), 1e-5) << name(s.device);
     EXPECT_LT(s.pose.orientation.angularDistance(want.orientation), 1e-4) << name(s.device);
   }
-  EXPECT_EQ(source.health().reports, 5u);
+  // A datagram's samples are handed over before it is counted: wait for the count.
+  EXPECT_TRUE(testing::eventually([&] { return source.health().reports == 5; }, 5s));
   EXPECT_EQ(source.health().decode_errors, 0u);
   EXPECT_TRUE(testing::eventually(
       [&] { return detail(source).find("receiving from 127.0.0.1:") != std::string::npos; }, 5s))
@@ -116,18 +124,24 @@ TEST(VrchatSource, HostInfoNamesThePortThePosesArriveOn) {
   lo_message nan = lo_message_new();
   for (const float v : {NAN, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f}) lo_message_add_float(nan, v);
   ASSERT_TRUE(to.send(testing::serialise(nan, "/tracking/vrsystem/head/pose")));
-  ASSERT_TRUE(testing::eventually([&] { return source.health().reports == 8; }, 5s));
-  EXPECT_EQ(source.health().decode_errors, 3u);
+  ASSERT_TRUE(testing::eventually(
+      [&] { return source.health().reports == 8 && source.health().decode_errors == 3; }, 5s))
+      << source.health().reports << " reports, " << source.health().decode_errors << " errors";
   std::array<DeviceSample, 8> none;
   EXPECT_EQ(source.read(monotonic_now(), none), 0u);
-  EXPECT_TRUE(testing::eventually([&] {
-    const std::string d = detail(source);
-    return d.find("refused 1 (NaN or infinity)") != std::string::npos &&
-           d.find("unknown 1") != std::string::npos && d.find("malformed 1") != std::string::npos;
-  }, 5s)) << detail(source);
+  EXPECT_TRUE(testing::eventually(
+      [&] {
+        const std::string d = detail(source);
+        return d.find("refused 1 (NaN or infinity)") != std::string::npos &&
+               d.find("unknown 1") != std::string::npos &&
+               d.find("malformed 1") != std::string::npos;
+      },
+      5s))
+      << detail(source);
 
   // VRChat stops: the detail says so, and for how long.
-  EXPECT_TRUE(testing::eventually([&] { return detail(source).find("VRChat silent for") != std::string::npos; }, 5s))
+  EXPECT_TRUE(testing::eventually(
+      [&] { return detail(source).find("VRChat silent for") != std::string::npos; }, 5s))
       << detail(source);
 }
 
@@ -148,26 +162,34 @@ TEST(VrchatSource, APortInUseIsAnErrorThatSaysWhatToDo) {
   auto second = create_vrchat_source(o);
   ::close(fd);
   ASSERT_FALSE(second);
-  EXPECT_NE(second.error().message.find("127.0.0.1:" + std::to_string(o.osc_port)), std::string::npos)
+  EXPECT_NE(second.error().message.find("127.0.0.1:" + std::to_string(o.osc_port)),
+            std::string::npos)
       << second.error().message;
   EXPECT_NE(second.error().message.find("port = 0"), std::string::npos) << second.error().message;
 }
 
 // Announced over mDNS as VRChat browses for it: _oscjson._tcp on the HTTP port and
-// _osc._udp on the OSC port, found by avahi-browse. Needs a running avahi-daemon (CI
-// starts one: scripts/run-tests.sh).
+// _osc._udp on the OSC port at 127.0.0.1 (services on loopback), found by avahi-browse; a
+// second service of the same name is renamed. Needs a running avahi-daemon: skipped
+// without one, except where SPARSEBODY_REQUIRE_AVAHI is set (scripts/run-tests.sh starts
+// one and sets it).
 TEST(VrchatSource, AnnouncedOverMdns) {
   const std::string name = "sparsebody-test-" + std::to_string(::getpid());
-  auto announcer = MdnsAnnouncer::start(name, {{"_oscjson._tcp", 45001}, {"_osc._udp", 45002}});
+  auto announcer =
+      MdnsAnnouncer::start(name, {{"_oscjson._tcp", 45001}, {"_osc._udp", 45002}}, "127.0.0.1");
   const bool up = testing::eventually([&] { return announcer->announced(); }, 5s);
-  if (!up && announcer->state().find("waiting for avahi-daemon") != std::string::npos)
-    GTEST_SKIP() << "no avahi-daemon running here (" << announcer->state()
+  if (!up && std::getenv("SPARSEBODY_REQUIRE_AVAHI") == nullptr)
+    GTEST_SKIP() << "no avahi-daemon answered here (" << announcer->state()
                  << "); scripts/run-tests.sh starts one";
   ASSERT_TRUE(up) << announcer->state();
   EXPECT_EQ(announcer->state(), "announced as \"" + name + "\"");
+  auto twin = MdnsAnnouncer::start(name, {{"_oscjson._tcp", 45003}});
+  ASSERT_TRUE(testing::eventually([&] { return twin->announced(); }, 5s)) << twin->state();
+  EXPECT_EQ(twin->state(), "announced as \"" + name + " #2\"");
   const auto browse = [&](const char* type) {
     std::string out;
-    FILE* p = ::popen((std::string("timeout 10 avahi-browse -rpt ") + type + " 2>/dev/null").c_str(), "r");
+    FILE* p = ::popen(
+        (std::string("timeout 10 avahi-browse -rpt ") + type + " 2>/dev/null").c_str(), "r");
     char line[1024];
     while (p != nullptr && std::fgets(line, sizeof line, p) != nullptr) out += line;
     if (p != nullptr) ::pclose(p);
@@ -175,7 +197,7 @@ TEST(VrchatSource, AnnouncedOverMdns) {
   };
   const std::string json = browse("_oscjson._tcp");
   EXPECT_NE(json.find(name), std::string::npos) << json;
-  EXPECT_NE(json.find(";45001;"), std::string::npos) << json;
+  EXPECT_NE(json.find(";127.0.0.1;45001;"), std::string::npos) << json;  // reached on loopback
   const std::string osc = browse("_osc._udp");
   EXPECT_NE(osc.find(";45002;"), std::string::npos) << osc;
 }
