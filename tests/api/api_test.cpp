@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
-#include <regex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -62,8 +62,10 @@ TEST(Api, VersionIsTheSourceTreesVersionFile) {
   EXPECT_EQ(std::string(api::version()), file);
   EXPECT_EQ(std::string(SPARSEBODY_VERSION_STRING), file);
   // The shipped weights record the version that exported them (not necessarily this one).
-  EXPECT_TRUE(std::regex_match(shipped_model().info().written_by, std::regex(R"(\d+\.\d+\.\d+)")))
-      << shipped_model().info().written_by;
+  const std::string& by = shipped_model().info().written_by;
+  int major = -1, minor = -1, patch = -1, end = 0;
+  EXPECT_EQ(std::sscanf(by.c_str(), "%d.%d.%d%n", &major, &minor, &patch, &end), 3) << by;
+  EXPECT_EQ(static_cast<std::size_t>(end), by.size()) << by;
 }
 
 TEST(Api, LoadsShippedModelsByNameAndRefusesWhatIsNotOne) {

@@ -14,11 +14,12 @@
 #include <boost/beast/http.hpp>
 #include <cstdio>
 #include <cstdlib>
-#include <regex>
+#include <sstream>
 
 #include "core/unity_frame.hpp"
 #include "publish/vrchat_publisher.hpp"
 #include "tests/daemon/daemon_harness.hpp"
+#include "tests/drivers/vrchat/source_ports.hpp"
 #include "tests/support/http_get.hpp"
 
 namespace sparsebody {
@@ -35,13 +36,15 @@ std::vector<std::uint16_t> browse_oscquery_ports() {
   if (p == nullptr) return {};
   char line[1024];
   std::vector<std::uint16_t> ports;
-  // "=;lo;IPv4;sparsebody;_oscjson._tcp;local;host-sparsebody.local;127.0.0.1;PORT;"
-  const std::regex resolved(
-      R"(^=;[^;]*;IPv4;sparsebody(\\032#\d+)?;_oscjson\._tcp;[^;]*;[^;]*;127\.0\.0\.1;(\d+);)");
+  // "=;lo;IPv4;sparsebody;_oscjson._tcp;local;host-sparsebody.local;127.0.0.1;PORT;..."
   while (std::fgets(line, sizeof line, p) != nullptr) {
-    std::cmatch m;
-    if (std::regex_search(line, m, resolved))
-      ports.push_back(static_cast<std::uint16_t>(std::stoi(m[2])));
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string field; std::getline(fields, field, ';');) f.push_back(field);
+    const bool ours =
+        f.size() > 8 && (f[3] == "sparsebody" || f[3].rfind("sparsebody\\032#", 0) == 0);
+    if (ours && f[0] == "=" && f[2] == "IPv4" && f[4] == "_oscjson._tcp" && f[7] == "127.0.0.1")
+      ports.push_back(static_cast<std::uint16_t>(std::stoi(f[8])));
   }
   ::pclose(p);
   return ports;
@@ -113,10 +116,9 @@ TEST(DaemonVrchat, TrackersComeBackAsTheEstimateAndStopWithVrchat) {
   // Find the service as VRChat does: mDNS first, the status where no avahi-daemon runs.
   auto status = status_of(daemon.socket);
   const std::string name = status["sources"][0].value("name", "");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(name, m, std::regex(R"(OSCQuery http://127\.0\.0\.1:(\d+))")))
-      << status.dump(2);
-  const auto http_port = static_cast<std::uint16_t>(std::stoi(m[1]));
+  ASSERT_NE(name.find("OSCQuery http://127.0.0.1:"), std::string::npos) << status.dump(2);
+  const std::uint16_t http_port = testing::vrchat_ports(name).http;
+  ASSERT_NE(http_port, 0) << name;
   if (const auto announced = browse_oscquery_ports(); !announced.empty())
     EXPECT_NE(std::find(announced.begin(), announced.end(), http_port), announced.end())
         << "mDNS does not announce the port the status names at 127.0.0.1";

@@ -9,12 +9,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <limits>
-#include <regex>
 #include <thread>
 
 #include "../../support/malloc_counter.hpp"
 #include "drivers/vrchat/vrchat_source.hpp"
 #include "tests/drivers/vmc_input/liblo_encode.hpp"
+#include "tests/drivers/vrchat/source_ports.hpp"
 #include "tests/support/process.hpp"
 
 namespace sparsebody {
@@ -22,12 +22,6 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::Bytes;
-
-std::uint16_t osc_port_of(const std::string& name) {
-  std::smatch m;
-  EXPECT_TRUE(std::regex_search(name, m, std::regex(R"(OSC [0-9.]+:(\d+))"))) << name;
-  return m.size() < 2 ? 0 : static_cast<std::uint16_t>(std::stoi(m[1]));
-}
 
 lo_message six(std::array<float, 6> v) {
   lo_message m = lo_message_new();
@@ -41,7 +35,7 @@ TEST(VrchatRealTime, ADatagramAllocatesNothing) {
   auto created = create_vrchat_source(options);
   ASSERT_TRUE(created) << created.error().message;
   DeviceSource& source = *created.value();
-  testing::UdpSender send(osc_port_of(source.info().name));
+  testing::UdpSender send(testing::vrchat_ports(source.info().name).osc);
 
   // Encoded up front (liblo allocates).
   const auto frame = [](float x) {

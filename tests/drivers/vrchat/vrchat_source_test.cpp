@@ -14,13 +14,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <string>
 #include <vector>
 
 #include "core/unity_frame.hpp"
 #include "drivers/vrchat/mdns_announcer.hpp"
 #include "tests/drivers/vmc_input/liblo_encode.hpp"
+#include "tests/drivers/vrchat/source_ports.hpp"
 #include "tests/support/http_get.hpp"
 #include "tests/support/process.hpp"
 
@@ -30,20 +30,6 @@ namespace {
 using namespace std::chrono_literals;
 namespace beast = boost::beast;
 namespace http = beast::http;
-
-struct Ports {
-  std::uint16_t osc = 0, http = 0;
-};
-
-// "VRChat on OSC 127.0.0.1:P, OSCQuery http://127.0.0.1:H"
-Ports ports_of(const std::string& name) {
-  std::smatch m;
-  EXPECT_TRUE(
-      std::regex_search(name, m, std::regex(R"(OSC [0-9.]+:(\d+), OSCQuery http://[0-9.]+:(\d+))")))
-      << name;
-  if (m.size() < 3) return {};
-  return {static_cast<std::uint16_t>(std::stoi(m[1])), static_cast<std::uint16_t>(std::stoi(m[2]))};
-}
 
 // One frame of VRChat's output: a timetagged bundle of the three poses (Unity's frame).
 testing::Bytes vrchat_frame(const std::array<Pose, kDeviceCount>& ours) {
@@ -74,7 +60,7 @@ TEST(VrchatSource, HostInfoNamesThePortThePosesArriveOn) {
   ASSERT_TRUE(made) << made.error().message;
   DeviceSource& source = *made.value();
   EXPECT_EQ(source.info().kind, "vrchat");
-  const Ports ports = ports_of(source.info().name);
+  const testing::VrchatPorts ports = testing::vrchat_ports(source.info().name);
   ASSERT_NE(ports.http, 0);
 
   // What VRChat does: read the tree (it must hold /tracking/vrsystem), then HOST_INFO.
