@@ -164,7 +164,9 @@ TEST(OscQuery, AnIdleClientIsClosedAfterFiveSeconds) {
   const auto waited = std::chrono::steady_clock::now() - t0;
   EXPECT_GE(waited, std::chrono::seconds(4));
   EXPECT_LT(waited, std::chrono::seconds(30));
-  EXPECT_EQ(service.value()->stats().refused, 1u);
+  // Beast closes the socket when the timer fires, before the handler counts it.
+  EXPECT_TRUE(testing::eventually([&] { return service.value()->stats().refused == 1; },
+                                  std::chrono::seconds(3)));
 }
 
 TEST(OscQuery, APortInUseIsAnErrorThatSaysWhatToDo) {
