@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <iterator>
 
 #include "publish/file_recorder.hpp"
@@ -32,26 +33,23 @@ void number(double v, std::string& out) {
     out += "null";
 }
 
-void json_vec(const Vec3& v, std::string& out) {
-  out += '[';
-  number(v.x(), out);
-  out += ',';
-  number(v.y(), out);
-  out += ',';
-  number(v.z(), out);
+// A JSON array of numbers: [x, y, z] or a quaternion's [w, x, y, z].
+void json_array(std::initializer_list<double> values, std::string& out) {
+  char sep = '[';
+  for (const double v : values) {
+    out += sep;
+    number(v, out);
+    sep = ',';
+  }
   out += ']';
 }
 
+void json_vec(const Vec3& v, std::string& out) {
+  json_array({v.x(), v.y(), v.z()}, out);
+}
+
 void json_quat(const Quat& q, std::string& out) {
-  out += '[';
-  number(q.w(), out);
-  out += ',';
-  number(q.x(), out);
-  out += ',';
-  number(q.y(), out);
-  out += ',';
-  number(q.z(), out);
-  out += ']';
+  json_array({q.w(), q.x(), q.y(), q.z()}, out);
 }
 
 class JsonLinesFormat final : public TickFormat {
