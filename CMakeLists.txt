@@ -64,7 +64,7 @@ endfunction()
 # Data flow, left to right: core <- drivers (device sources); core <- mocap; core <-
 # pipeline <- model <- tracker (the streaming seam, which reads sources) <- api
 # (libsparsebody, the tracker for other programs); tracker <- publish
-# (outputs) <- daemon (sparsebodyd's config and wiring) <- cli. dataset
+# (outputs) <- viewer (the web page and its server) <- daemon (sparsebodyd's config and wiring) <- cli. dataset
 # (training export) and eval run the tracker over simulated devices for mocap takes.
 add_subdirectory(core)
 add_subdirectory(mocap)
@@ -74,6 +74,7 @@ add_subdirectory(model)
 add_subdirectory(tracker)
 add_subdirectory(api)
 add_subdirectory(publish)
+add_subdirectory(viewer)
 add_subdirectory(daemon)
 add_subdirectory(dataset)
 add_subdirectory(eval)

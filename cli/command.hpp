@@ -29,6 +29,7 @@ void register_status(CLI::App& app, ExitStatus& status);
 void register_decode(CLI::App& app, ExitStatus& status);
 void register_record(CLI::App& app, ExitStatus& status);
 void register_devices(CLI::App& app, ExitStatus& status);
+void register_view(CLI::App& app, ExitStatus& status);
 
 // Prints "sparsebody <command>: error: <message>" to stderr and returns 1.
 int fail(std::string_view command, const Error& error);

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   sparsebody::cli::register_decode(app, status);
   sparsebody::cli::register_record(app, status);
   sparsebody::cli::register_devices(app, status);
+  sparsebody::cli::register_view(app, status);
   CLI11_PARSE(app, argc, argv);
   return status.code;
 }

@@ -6,11 +6,9 @@
 #include <utility>
 
 #include "cli/command.hpp"
+#include "cli/replay_input.hpp"
 #include "daemon/session.hpp"
-#include "drivers/device_log/device_log_source.hpp"
-#include "drivers/simulated/simulated_source.hpp"
 #include "model/model_catalog.hpp"
-#include "tracker/offline_replay.hpp"
 
 namespace sparsebody::cli {
 namespace {
@@ -59,15 +57,6 @@ Result<PublisherConfig> parse_publish_option(const std::string& text) {
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
-// The skeleton a log's body is drawn with: calibrated on the whole log first.
-Result<Calibration> calibrate_on_log(const std::string& log, double rate_hz) {
-  auto source = create_device_log_source(log, Playback{});
-  if (!source) return source.error();
-  auto c = calibrate_offline(*source.value(), rate_hz);
-  if (!c) return Error{log + ": " + c.error().message};
-  return c;
-}
-
 // The daemon's wiring (daemon/session.hpp): the publishers, a BVH recorder for --out-bvh,
 // real time or as fast as possible, until the input ends or Ctrl-C.
 int run_replay(const ReplayOptions& o) {
@@ -103,31 +92,13 @@ int run_replay(const ReplayOptions& o) {
   const Playback playback{realtime ? Playback::Pace::real_time : Playback::Pace::as_fast_as_possible,
                           1.0, false};
 
-  std::unique_ptr<DeviceSource> source;
-  Skeleton skeleton;
-  std::string skeleton_from;
-  if (!o.bvh.empty()) {
-    auto load = o.input.to_load_options();
-    if (!load) return fail("replay", load.error());
-    auto motion = load_canonical_motion(o.bvh, load.value());
-    if (!motion) return fail("replay", motion.error());
-    SimulatorSettings sim = default_simulator_settings();
-    sim.seed = o.seed;
-    source = create_simulated_source(motion.value().motion, sim, playback, o.bvh);
-    skeleton = motion.value().motion.skeleton;  // the subject's proportions
-    skeleton_from = "the source skeleton";
-  } else {
-    auto log = create_device_log_source(o.log, playback);
-    if (!log) return fail("replay", log.error());
-    source = std::move(log.value());
-    auto c = calibrate_on_log(o.log, kModelRateHz);
-    if (!c) return fail("replay", c.error());
-    skeleton = c.value().skeleton;
-    skeleton_from = "calibration from the log";
-  }
+  auto in = open_replay_input(o.bvh, o.log, o.input, o.seed, playback);
+  if (!in) return fail("replay", in.error());
+  const Skeleton skeleton = in.value().skeleton;
+  const std::string skeleton_from = in.value().skeleton_from;
 
   std::vector<std::unique_ptr<DeviceSource>> sources;
-  sources.push_back(std::move(source));
+  sources.push_back(std::move(in.value().source));
   auto session = Session::create(config, std::move(sources), skeleton);
   if (!session) return fail("replay", session.error());
   Session& s = *session.value();

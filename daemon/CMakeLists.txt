@@ -18,7 +18,7 @@ sparsebody_library(sparsebody_daemon STATIC
   config.cpp device_sources.cpp paths.cpp session.cpp status_json.cpp status_server.cpp publisher_monitor.cpp
   logging.cpp service.cpp)
 target_link_libraries(sparsebody_daemon
-  PUBLIC sparsebody_publish sparsebody_drv_simulated sparsebody_drv_device_log sparsebody_mocap
+  PUBLIC sparsebody_publish sparsebody_viewer sparsebody_drv_simulated sparsebody_drv_device_log sparsebody_mocap
     sparsebody_drv_hydra sparsebody_drv_polhemus sparsebody_drv_vmc_input sparsebody_drv_vrchat
     nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus Boost::headers spdlog::spdlog fmt::fmt PkgConfig::SYSTEMD)

@@ -1,5 +1,6 @@
 #include "daemon/config.hpp"
 
+#include <arpa/inet.h>
 #include <sys/un.h>
 
 #include <algorithm>
@@ -432,15 +433,17 @@ constexpr auto kNoKind = [](const KeyRule&) { return std::string(); };  // table
 using SK = SourceConfig::Kind;
 using PK = PublisherConfig::Kind;
 
-constexpr std::array<KeyRule, 6> kTopKeys = {{{"model", ~0u, "[model]"},
+constexpr std::array<KeyRule, 7> kTopKeys = {{{"model", ~0u, "[model]"},
                                                {"alignment", ~0u, "[alignment]"},
                                                {"calibration", ~0u, "[calibration]"},
                                                {"daemon", ~0u, "[daemon]"},
+                                               {"viewer", ~0u, "[viewer]"},
                                                {"source", ~0u, "[[source]]"},
                                                {"publish", ~0u, "[[publish]]"}}};
 constexpr std::array<KeyRule, 2> kModelKeys = {{{"name"}, {"embedding_cadence"}}};
 constexpr std::array<KeyRule, 2> kAlignmentKeys = {{{"late_policy"}, {"max_extrapolation_ms"}}};
 constexpr std::array<KeyRule, 1> kCalibrationKeys = {{{"file"}}};
+constexpr std::array<KeyRule, 4> kViewerKeys = {{{"enabled"}, {"host"}, {"port"}, {"root"}}};
 constexpr std::array<KeyRule, 3> kDaemonKeys = {{{"state_directory"}, {"status_socket"}, {"log_level"}}};
 constexpr unsigned kNetwork = bit(PK::vmc) | bit(PK::vrchat) | bit(PK::osc);
 constexpr unsigned kReplays = bit(SK::device_log) | bit(SK::bvh) | bit(SK::demo) | bit(SK::capture);
@@ -541,6 +544,23 @@ void read_alignment(Reader& r, DaemonConfig& c) {
 void read_calibration(Reader& r, DaemonConfig& c) {
   r.check_keys(kCalibrationKeys, 0, "in [calibration]", kNoKind);
   if (auto p = r.path("file")) c.calibration_file = std::move(*p);
+}
+
+void read_viewer(Reader& r, DaemonConfig& c) {
+  r.check_keys(kViewerKeys, 0, "in [viewer]", kNoKind);
+  if (const auto b = r.boolean("enabled")) c.viewer.enabled = *b;
+  if (const auto host = r.string("host", "an IP address to listen on, e.g. \"127.0.0.1\"")) {
+    // Browsers reach the page by address: the server refuses host names (docs/security.md).
+    in6_addr any{};
+    if (inet_pton(AF_INET, host->c_str(), &any) == 1 || inet_pton(AF_INET6, host->c_str(), &any) == 1)
+      c.viewer.host = *host;
+    else
+      r.report(*r.find("host"), "host",
+               in_quotes(*host) + " is not an IP address; give \"127.0.0.1\" (this machine only) or "
+               "\"0.0.0.0\" (the LAN too, see docs/security.md)");
+  }
+  if (const auto port = r.integer("port", 0, 65535)) c.viewer.port = static_cast<std::uint16_t>(*port);
+  if (auto p = r.path("root")) c.viewer.root = std::move(*p);
 }
 
 void read_daemon(Reader& r, DaemonConfig& c) {
@@ -960,6 +980,10 @@ Result<DaemonConfig> parse_daemon_config(std::string_view text, const std::strin
   if (const auto* t = sub_table(m, root, "daemon")) {
     Reader r(m, *t, "daemon", dir);
     read_daemon(r, c);
+  }
+  if (const auto* t = sub_table(m, root, "viewer")) {
+    Reader r(m, *t, "viewer", dir);
+    read_viewer(r, c);
   }
 
   const auto sources = table_array(m, root, "source");

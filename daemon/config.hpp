@@ -39,6 +39,7 @@
 #include "core/skeleton.hpp"
 #include "mocap/length_units.hpp"
 #include "pipeline/aligner_config.hpp"
+#include "viewer/viewer_port.hpp"
 
 namespace sparsebody {
 
@@ -103,6 +104,15 @@ constexpr bool records_to_file(PublisherConfig::Kind k) {
          k == PublisherConfig::Kind::csv;
 }
 
+// [viewer]: the web viewer (docs/viewer.md), on by default, this machine only.
+struct ViewerConfig {
+  bool enabled = true;
+  std::string host = "127.0.0.1";  // an IP address: "0.0.0.0" serves the LAN
+  std::uint16_t port = kDefaultViewerPort;  // 0: any free one
+  std::string root;                // the page's folder; "": found (viewer/web_root.hpp)
+  bool operator==(const ViewerConfig&) const = default;
+};
+
 struct DaemonConfig {
   std::string file;  // the config file as given
   // [model]
@@ -121,6 +131,7 @@ struct DaemonConfig {
   std::string state_directory;  // "": $STATE_DIRECTORY, else ~/.local/state/sparsebody
   std::string status_socket;    // "": $RUNTIME_DIRECTORY/status.sock, else $XDG_RUNTIME_DIR/sparsebody/status.sock, else /tmp/sparsebody-<uid>/status.sock
   std::string log_level = "info";  // trace, debug, info, warn, error
+  ViewerConfig viewer;
   std::vector<SourceConfig> sources;      // [[source]], at least one
   std::vector<PublisherConfig> publishers;  // [[publish]], zero or more
 };

@@ -16,6 +16,9 @@
 #include "daemon/session.hpp"
 #include "daemon/status_json.hpp"
 #include "daemon/status_server.hpp"
+#include "viewer/view_publisher.hpp"
+#include "viewer/view_server.hpp"
+#include "viewer/web_root.hpp"
 
 namespace sparsebody {
 
@@ -61,7 +64,8 @@ class Service {
       return 2;
     }
     if (Status s = set_up_logging(config.value().log_level); !s) spdlog::error("{}", s.error().message);
-    auto session = Session::create(config.value());
+    start_viewer(config.value().viewer);
+    auto session = make_session(config.value());
     if (!session) {
       log_lines(spdlog::level::err, "", session.error().message);
       return 1;
@@ -80,6 +84,83 @@ class Service {
     return loop();
   }
 
+  // The web viewer lives across reloads (a browser keeps its page); one that cannot start
+  // is logged and the daemon runs without it.
+  void start_viewer(const ViewerConfig& v) {
+    viewer_config_ = v;
+    if (!v.enabled) {
+      spdlog::info("web viewer off ([viewer] enabled = false)");
+      return;
+    }
+    auto root = find_web_root(v.root);
+    if (!root) return viewer_failed(root.error().message);
+    ViewServerOptions options;
+    options.host = v.host;
+    options.port = v.port;
+    options.root = root.value();
+    ViewServerHooks hooks;
+    hooks.hello = [this] { return viewer_hello(); };
+    hooks.status = [this] {
+      nlohmann::json j = status_now();
+      return std::pair{j, j.is_null() ? std::string("sparsebodyd is starting\n") : format_status(j)};
+    };
+    hooks.calibrate = [this] {
+      const nlohmann::json reply = start_calibration({});
+      if (reply.contains("error")) return std::pair{false, reply.value("error", std::string())};
+      return std::pair{true, fmt::format("stand still for {:.0f} s, then hold a T-pose for {:.0f} s",
+                                         reply.value("standing_s", 0.0), reply.value("tpose_s", 0.0))};
+    };
+    auto server = ViewServer::start(options, view_feed_, std::move(hooks));
+    if (!server) return viewer_failed(server.error().message);
+    viewer_ = std::move(server.value());
+    spdlog::info("web viewer on {} (open it in a browser on this machine; the page: {})", viewer_->url(),
+                 root.value().string());
+  }
+
+  void viewer_failed(const std::string& why) {
+    viewer_error_ = why;
+    spdlog::error("web viewer off: {}", why);
+  }
+
+  ViewHello viewer_hello() {
+    ViewHello h;
+    h.mode = "daemon";
+    h.can_calibrate = true;
+    if (const auto session = current()) {
+      h.title = "sparsebodyd, model " + session->config().model;
+      h.rate_hz = session->rate_hz();
+    } else {
+      h.title = "sparsebodyd (starting)";
+    }
+    return h;
+  }
+
+  nlohmann::json viewer_json() {
+    nlohmann::json v{{"enabled", viewer_ != nullptr}};
+    if (!viewer_) {
+      if (!viewer_error_.empty()) v["error"] = viewer_error_;
+      return v;
+    }
+    const ViewServerStats st = viewer_->stats();
+    v["url"] = viewer_->url();
+    v["browsers"] = st.browsers;
+    v["browsers_seen"] = st.browsers_seen;
+    v["requests"] = st.http_requests;
+    v["refused"] = st.refused;
+    v["ticks_sent"] = st.ticks_sent;
+    v["ticks_dropped"] = st.ticks_dropped;
+    v["stalled"] = st.stalled;
+    v["feed_dropped"] = view_feed_->dropped();
+    return v;
+  }
+
+  // A session from `config`, publishing to the viewer too when it runs.
+  Result<std::unique_ptr<Session>> make_session(const DaemonConfig& config) {
+    auto session = Session::create(config);
+    if (session && viewer_) session.value()->add_publisher(create_view_publisher(view_feed_, viewer_->url()));
+    return session;
+  }
+
  private:
   std::shared_ptr<Session> current() {
     std::lock_guard lock(mutex_);
@@ -94,14 +175,30 @@ class Service {
     session_ = std::move(next);
   }
 
-  std::string handle(std::string_view request) {
+  // The status as `sparsebody status --json` prints it; null before the first session.
+  nlohmann::json status_now() {
     const auto session = current();
-    if (request == "status") {
-      SessionSnapshot& s = *status_snapshot_;
-      std::lock_guard lock(status_mutex_);
-      session->snapshot(s);
-      return status_json(*session, s, calibration_outcome()).dump();
-    }
+    if (!session) return nullptr;
+    SessionSnapshot& s = *status_snapshot_;
+    std::lock_guard lock(status_mutex_);
+    session->snapshot(s);
+    nlohmann::json j = status_json(*session, s, calibration_outcome());
+    j["viewer"] = viewer_json();
+    return j;
+  }
+
+  nlohmann::json start_calibration(const CalibrationTiming& timing) {
+    const auto session = current();
+    if (!session) return {{"error", "sparsebodyd is starting; try again in a moment"}};
+    set_calibration_outcome("", "");
+    session->request_calibration(timing);
+    spdlog::info("live calibration: stand still for {:.0f} s, then hold a T-pose for {:.0f} s",
+                 timing.standing_seconds, timing.tpose_seconds);
+    return {{"calibration", "started"}, {"standing_s", timing.standing_seconds}, {"tpose_s", timing.tpose_seconds}};
+  }
+
+  std::string handle(std::string_view request) {
+    if (request == "status") return status_now().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     if (request.rfind("calibrate", 0) == 0) {
       CalibrationTiming timing;
       if (request.size() > 9) {
@@ -116,14 +213,7 @@ class Service {
               .dump();
         timing = {standing, tpose};
       }
-      set_calibration_outcome("", "");
-      session->request_calibration(timing);
-      spdlog::info("live calibration: stand still for {:.0f} s, then hold a T-pose for {:.0f} s",
-                   timing.standing_seconds, timing.tpose_seconds);
-      return nlohmann::json{{"calibration", "started"},
-                            {"standing_s", timing.standing_seconds},
-                            {"tpose_s", timing.tpose_seconds}}
-          .dump();
+      return start_calibration(timing).dump();
     }
     return nlohmann::json{{"error", "unknown request; send 'status' or 'calibrate'"}}.dump();
   }
@@ -136,7 +226,7 @@ class Service {
     if (!config) {
       log_lines(spdlog::level::err, "reload failed, keeping the running config: ",
                 config.error().message);
-    } else if (auto next = Session::create(config.value()); !next) {
+    } else if (auto next = make_session(config.value()); !next) {
       log_lines(spdlog::level::err, "reload failed, keeping the running config: ",
                 next.error().message);
     } else {
@@ -146,6 +236,8 @@ class Service {
       if (status_socket_path(config.value()) != status_server_->path())
         spdlog::warn("status_socket changes take effect at the next start; still on {}",
                      status_server_->path());
+      if (config.value().viewer != viewer_config_)
+        spdlog::warn("[viewer] changes take effect at the next start; the viewer stays as it was");
       install(std::move(next.value()));
       spdlog::info("reloaded {}", file_);
     }
@@ -225,6 +317,7 @@ class Service {
     const Status st = session->stop();
     if (!st) spdlog::error("{}", st.error().message);
     status_server_.reset();
+    if (viewer_) viewer_->stop();
     return st ? 0 : 1;
   }
 
@@ -238,6 +331,11 @@ class Service {
   std::mutex status_mutex_;  // the status thread's snapshot
   std::unique_ptr<SessionSnapshot> status_snapshot_ = std::make_unique<SessionSnapshot>();
   std::unique_ptr<SessionSnapshot> control_snapshot_ = std::make_unique<SessionSnapshot>();
+  // Last: the viewer's thread calls into the members above until viewer_ is destroyed.
+  ViewerConfig viewer_config_;
+  std::string viewer_error_;
+  std::shared_ptr<ViewFeed> view_feed_ = std::make_shared<ViewFeed>();
+  std::unique_ptr<ViewServer> viewer_;
 };
 
 }  // namespace

@@ -185,6 +185,10 @@ Session::Session(DaemonConfig config, std::vector<std::unique_ptr<DeviceSource>>
 
 Session::~Session() { (void)stop(); }
 
+void Session::add_publisher(std::unique_ptr<Publisher> publisher) {
+  if (!thread_.joinable()) publishers_.push_back(std::move(publisher));
+}
+
 void Session::start() {
   if (thread_.joinable()) return;
   local_.started_ns = monotonic_now();
@@ -282,6 +286,7 @@ void Session::on_tick(const TrackerTick& tick, TimeNs ready_after) noexcept {
     return;
   }
   context_.calibrated = local_.calibrated;
+  context_.ready_after_ns = ready_after;
   for (auto& p : publishers_) p->publish(tick, context_);
   const TimeNs sent = monotonic_now();
   ++local_.ticks;

@@ -160,6 +160,15 @@ std::string format_status(const nlohmann::json& j) {
     }
     out += "\n";
   }
+  if (const auto v = j.find("viewer"); v != j.end() && v->is_object()) {
+    if (v->value("enabled", false) && !v->value("url", "").empty())
+      fmt::format_to(it, "viewer:      {}: {} browsers watching, {} ticks sent, {} dropped for slow browsers\n",
+                     v->value("url", ""), v->value("browsers", 0), v->value("ticks_sent", 0),
+                     v->value("ticks_dropped", 0));
+    else
+      fmt::format_to(it, "viewer:      off{}\n",
+                     v->value("error", "").empty() ? "" : " (" + v->value("error", "") + ")");
+  }
   if (j.value("finished", false)) out += "every source has ended\n";
   return out;
 }

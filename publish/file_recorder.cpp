@@ -44,18 +44,10 @@ class FileRecorder final : public Publisher {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
       queued = queue_.push(r);
     }
-    if (queued)
-      ticks_.fetch_add(1, std::memory_order_relaxed);
-    else
-      dropped_.fetch_add(1, std::memory_order_relaxed);
+    counts_.count(queued);
   }
 
-  PublisherStats stats() const noexcept override {
-    PublisherStats s;
-    s.ticks = ticks_.load(std::memory_order_relaxed);
-    s.dropped = dropped_.load(std::memory_order_relaxed);
-    return s;
-  }
+  PublisherStats stats() const noexcept override { return counts_.stats(); }
 
   Status close() override {
     if (!file_) return status_;
@@ -114,7 +106,7 @@ class FileRecorder final : public Publisher {
   std::uint64_t written_ = 0;
   Status status_ = Ok{};
   std::atomic<bool> stop_{false};
-  std::atomic<std::uint64_t> ticks_{0}, dropped_{0};
+  TickCounts counts_;
   std::thread writer_;  // last: it starts once everything it uses is built
 };
 

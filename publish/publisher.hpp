@@ -27,6 +27,9 @@ struct PublishContext {
   bool offline = false;
   // Set when the session is stopping: a publisher waiting for room gives up.
   const std::atomic<bool>* stopping = nullptr;
+  // The earliest the tick can have become ready (daemon/session.cpp ready_after), so that a
+  // publisher can tell its latency; 0 offline.
+  TimeNs ready_after_ns = 0;
 };
 
 struct PublisherStats {
@@ -35,10 +38,28 @@ struct PublisherStats {
   SendStats send;             // network publishers only
 };
 
+// A publisher's tick counts: counted on the pipeline thread, read by stats() on others.
+class TickCounts {
+ public:
+  void published() noexcept { ticks_.fetch_add(1, std::memory_order_relaxed); }
+  void dropped() noexcept { dropped_.fetch_add(1, std::memory_order_relaxed); }
+  void count(bool was_published) noexcept { was_published ? published() : dropped(); }
+  PublisherStats stats() const noexcept {
+    PublisherStats s;
+    s.ticks = ticks_.load(std::memory_order_relaxed);
+    s.dropped = dropped_.load(std::memory_order_relaxed);
+    return s;
+  }
+
+ private:
+  std::atomic<std::uint64_t> ticks_{0};
+  std::atomic<std::uint64_t> dropped_{0};
+};
+
 class Publisher {
  public:
   virtual ~Publisher() = default;
-  virtual std::string_view kind() const = 0;  // "vmc", "vrchat", "osc", "bvh"
+  virtual std::string_view kind() const = 0;  // "vmc", "vrchat", "osc", "bvh", "view"
   virtual const std::string& target() const = 0;  // "127.0.0.1:39539" or a file
   virtual void publish(const TrackerTick& tick, const PublishContext& context) noexcept = 0;
   virtual PublisherStats stats() const noexcept = 0;

@@ -14,15 +14,13 @@ void UdpPublisher::add(const OscMessageWriter& m) noexcept {
 
 void UdpPublisher::end_tick() noexcept {
   bundler_.flush([this](auto d) { send(d); });
-  ticks_.fetch_add(1, std::memory_order_relaxed);
-  if (!fitted_) dropped_.fetch_add(1, std::memory_order_relaxed);
+  counts_.published();
+  if (!fitted_) counts_.dropped();
   fitted_ = true;
 }
 
 PublisherStats UdpPublisher::stats() const noexcept {
-  PublisherStats s;
-  s.ticks = ticks_.load(std::memory_order_relaxed);
-  s.dropped = dropped_.load(std::memory_order_relaxed);
+  PublisherStats s = counts_.stats();
   s.send = sender_->stats();
   return s;
 }

@@ -37,7 +37,7 @@ class UdpPublisher : public Publisher {
   OscBundler bundler_;
   std::array<std::byte, 256> message_{};
   bool fitted_ = true;
-  std::atomic<std::uint64_t> ticks_{0}, dropped_{0};
+  TickCounts counts_;
 };
 
 // The socket of a network publisher (`kind`: "vmc", "osc", ...): an Error, prefixed with

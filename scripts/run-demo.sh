@@ -2,8 +2,8 @@
 # The main job on the embedded defaults, from a fresh machine: installs and builds, writes
 # the demo (a procedural walk-and-reach seen through simulated devices: a device recording;
 # no data from ../shared needed), scores the default model on it, then runs sparsebodyd in
-# the foreground replaying that recording in a loop in real time and publishing VMC and
-# plain OSC on localhost, until Ctrl-C.
+# the foreground replaying that recording in a loop in real time, publishing VMC and plain
+# OSC on localhost and serving the web viewer on http://127.0.0.1:39545/, until Ctrl-C.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -18,6 +18,8 @@ cat <<'HOW'
 
 sparsebodyd is starting: the demo's devices, replayed in a loop, through the default model.
 See the body arrive:
+  a browser  http://127.0.0.1:39545/  (the web viewer: the body beside the devices, the
+             status, a Calibrate button; the daemon prints this URL below as it starts)
   VSeeFace   General settings > OSC/VMC receiver: enable, port 39539 (its VMC receiver
              applies the body to the loaded avatar)
   Warudo     Motion capture > add "VMC" as the body tracking source, port 39539

@@ -17,6 +17,9 @@ if [ "$(id -u)" -eq 0 ] && ! avahi-daemon --check 2> /dev/null; then
 fi
 # With a daemon running, the mDNS tests must not skip.
 if avahi-daemon --check 2> /dev/null; then export SPARSEBODY_REQUIRE_AVAHI=1; fi
+# Where chromium is installed (install-deps installs it), the web viewer's browser test must
+# run, not skip.
+if [ -x /usr/bin/chromium ]; then export SPARSEBODY_REQUIRE_BROWSER=1; fi
 jobs="$(nproc)"
 # Line tables only (-g1, as the asan preset has): enough for every backtrace and sanitizer
 # report to name file and line, and quicker to build on these 2-core machines than full

@@ -92,3 +92,12 @@ add_subdirectory(drivers/vrchat)
 sparsebody_test(udev_rules_test drivers/udev_rules_test.cpp)
 target_link_libraries(udev_rules_test PRIVATE sparsebody_drv_hydra sparsebody_drv_polhemus)
 target_compile_definitions(udev_rules_test PRIVATE SPARSEBODY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The web viewer: its server over real sockets, and the page in a real browser (Debian's
+# chromium, headless, driven by puppeteer-core from npm) while sparsebodyd replays the demo.
+sparsebody_test(viewer_tests viewer/view_server_test.cpp)
+target_link_libraries(viewer_tests PRIVATE sparsebody_viewer)
+add_test(NAME viewer_browser
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh $<TARGET_FILE:sparsebody>
+    $<TARGET_FILE:sparsebodyd> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/test-artifacts)
+set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

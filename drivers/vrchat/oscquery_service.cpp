@@ -3,14 +3,15 @@
 #include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
-#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <thread>
+
+#include "core/http_connection.hpp"
+#include "core/tcp_listener.hpp"
 
 namespace sparsebody {
 
@@ -94,28 +95,20 @@ const TreeNode* find_node(const TreeNode& root, std::string path) {
 struct Shared {
   OscQueryOptions options;
   TreeNode tree;
-  std::atomic<std::uint64_t> requests{0}, not_found{0}, refused{0}, host_info{0};
-  std::atomic<int> connections{0};
+  HttpCounters http;
+  std::atomic<std::uint64_t> not_found{0}, host_info{0};
 };
 
-using Request = http::request<http::empty_body>;
 using Response = http::response<http::string_body>;
 
-Response answer(Shared& s, const Request& req, const std::string& local_ip) {
-  Response res;
-  res.version(req.version());
-  res.keep_alive(req.keep_alive());
-  res.set(http::field::server, "sparsebody");
-  const auto body = [&](http::status status, std::string text, std::string_view type) {
-    res.result(status);
-    res.set(http::field::content_type, beast::string_view(type.data(), type.size()));
-    res.content_length(text.size());
-    if (req.method() != http::verb::head) res.body() = std::move(text);
+Response answer(Shared& s, const HttpRequest& req, const std::string& local_ip) {
+  const auto body = [&](http::status status, std::string_view text, std::string_view type) {
+    return http_text_response(req, status, text, type);
   };
   if (req.method() != http::verb::get && req.method() != http::verb::head) {
-    ++s.refused;
+    ++s.http.refused;
+    Response res = body(http::status::method_not_allowed, "only GET and HEAD\n", "text/plain");
     res.set(http::field::allow, "GET, HEAD");
-    body(http::status::method_not_allowed, "only GET and HEAD\n", "text/plain");
     return res;
   }
   const std::string_view target(req.target().data(), req.target().size());
@@ -124,79 +117,42 @@ Response answer(Shared& s, const Request& req, const std::string& local_ip) {
   const std::string query(q == std::string_view::npos ? std::string_view() : target.substr(q + 1));
   if (query == "HOST_INFO") {
     ++s.host_info;
-    body(http::status::ok, oscquery_host_info_json(s.options, local_ip), "application/json");
-    return res;
+    return body(http::status::ok, oscquery_host_info_json(s.options, local_ip), "application/json");
   }
   const TreeNode* node = find_node(s.tree, path);
   if (node == nullptr) {
     ++s.not_found;
-    body(http::status::not_found, "no such OSC node\n", "text/plain");
-    return res;
+    return body(http::status::not_found, "no such OSC node\n", "text/plain");
   }
   json j = node_json(*node);
-  if (query.empty()) {
-    body(http::status::ok, j.dump(), "application/json");
-  } else if (j.contains(query)) {  // one attribute: {"TYPE": "ffffff"}
-    body(http::status::ok, json{{query, j[query]}}.dump(), "application/json");
-  } else {  // an attribute the node does not have (the proposal's 204)
-    res.result(http::status::no_content);
-    res.content_length(0);
-  }
+  if (query.empty()) return body(http::status::ok, j.dump(), "application/json");
+  if (j.contains(query))  // one attribute: {"TYPE": "ffffff"}
+    return body(http::status::ok, json{{query, j[query]}}.dump(), "application/json");
+  // An attribute the node does not have (the proposal's 204).
+  Response res = body(http::status::no_content, "", "text/plain");
+  res.content_length(0);
   return res;
 }
 
-class Connection : public std::enable_shared_from_this<Connection> {
+class Connection : public HttpConnection<Connection> {
  public:
   Connection(tcp::socket socket, std::shared_ptr<Shared> shared)
-      : stream_(std::move(socket)), shared_(std::move(shared)) {
-    ++shared_->connections;
-  }
-  ~Connection() { --shared_->connections; }
+      : HttpConnection(std::move(socket), shared->http, {kMaxRequestBytes, kRequestTimeout}),
+        shared_(std::move(shared)) {}
 
-  void read() {
-    parser_.emplace();
-    parser_->header_limit(kMaxRequestBytes);
-    stream_.expires_after(kRequestTimeout);
-    http::async_read(
-        stream_, buffer_, *parser_,
-        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+  void handle(HttpRequest&& request) {
+    beast::error_code ignored;
+    const std::string local_ip = stream().socket().local_endpoint(ignored).address().to_string();
+    send(answer(*shared_, request, local_ip));
   }
 
  private:
-  void on_read(beast::error_code ec) {
-    if (ec == http::error::end_of_stream) return close();
-    if (ec) {  // malformed, too large, a body, too slow
-      ++shared_->refused;
-      return close();
-    }
-    beast::error_code ignored;
-    const std::string local_ip = stream_.socket().local_endpoint(ignored).address().to_string();
-    response_ = answer(*shared_, parser_->get(), local_ip);
-    ++shared_->requests;
-    stream_.expires_after(kRequestTimeout);
-    http::async_write(stream_, response_,
-                      [self = shared_from_this()](beast::error_code e, std::size_t) {
-                        if (e || !self->response_.keep_alive()) return self->close();
-                        self->read();
-                      });
-  }
-
-  void close() {
-    beast::error_code ignored;
-    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
-    stream_.socket().close(ignored);
-  }
-
-  beast::tcp_stream stream_;
-  beast::flat_buffer buffer_{kMaxRequestBytes};
-  std::optional<http::request_parser<http::empty_body>> parser_;
-  Response response_;
-  std::shared_ptr<Shared> shared_;
+  std::shared_ptr<Shared> shared_;  // outlives every connection's counters
 };
 
 class Service final : public OscQueryService {
  public:
-  explicit Service(const OscQueryOptions& o) : shared_(std::make_shared<Shared>()), acceptor_(io_) {
+  explicit Service(const OscQueryOptions& o) : shared_(std::make_shared<Shared>()) {
     shared_->options = o;
     shared_->tree = build_tree(shared_->options.methods);
   }
@@ -208,89 +164,34 @@ class Service final : public OscQueryService {
 
   Status listen() {
     const OscQueryOptions& o = shared_->options;
-    const std::string named = o.host + ":" + std::to_string(o.port);
-    boost::system::error_code ec;
-    tcp::resolver resolver(io_);
-    const auto found =
-        resolver.resolve(o.host, std::to_string(o.port),
-                         tcp::resolver::passive | tcp::resolver::numeric_service, ec);
-    if (ec || found.empty())
-      return Error{"cannot serve OSCQuery on " + named + ": " +
-                   (ec ? ec.message() : std::string("no address")) +
-                   "; give an IP address of this machine (127.0.0.1, 0.0.0.0)"};
-    // As the OSC port does (drivers/live/udp_listener): IPv4 where the name has both, so
-    // that HOST_INFO's address and this one agree.
-    tcp::endpoint where = found.begin()->endpoint();
-    for (const auto& e : found)
-      if (e.endpoint().address().is_v4()) {
-        where = e.endpoint();
-        break;
-      }
-    const auto fail = [&](std::string_view what) -> Error {
-      return Error{"cannot " + std::string(what) + " for OSCQuery on " + named + ": " +
-                   ec.message() +
-                   (ec.value() == EADDRINUSE ? "; another program serves there: choose another "
-                                               "http_port, or 0 for any free one"
-                                             : "")};
-    };
-    if (acceptor_.open(where.protocol(), ec); ec) return fail("open a TCP socket");
     // As the OSC port: a reload starts the next session before it stops this one.
-    using reuse_port = asio::detail::socket_option::boolean<SOL_SOCKET, SO_REUSEPORT>;
-    if (acceptor_.set_option(tcp::acceptor::reuse_address(true), ec); ec)
-      return fail("set SO_REUSEADDR");
-    if (acceptor_.set_option(reuse_port(true), ec); ec) return fail("set SO_REUSEPORT");
-    if (acceptor_.bind(where, ec); ec) return fail("listen");
-    if (acceptor_.listen(asio::socket_base::max_listen_connections, ec); ec) return fail("listen");
-    port_ = acceptor_.local_endpoint(ec).port();
-    accept();
-    thread_ = std::thread([this] {
-      // A handler that throws (memory running out) costs that request, not the daemon.
-      for (;;) {
-        try {
-          io_.run();
-          return;
-        } catch (const std::exception&) {
-          ++shared_->refused;
-        }
-      }
-    });
+    if (Status s = listener_.listen({o.host, o.port, true, "OSCQuery", "http_port"}); !s) return s;
+    listener_.accept(
+        [this](tcp::socket socket) {
+          if (shared_->http.connections.load() >= kMaxConnections) {
+            ++shared_->http.refused;
+            boost::system::error_code ignored;
+            socket.close(ignored);
+            return;
+          }
+          std::make_shared<Connection>(std::move(socket), shared_)->start();
+        },
+        &shared_->http.refused);
+    thread_ = run_io_thread(io_, "sb-oscquery", shared_->http.refused);
     return Ok{};
   }
 
-  std::uint16_t port() const noexcept override { return port_; }
+  std::uint16_t port() const noexcept override { return listener_.port(); }
 
   OscQueryStats stats() const noexcept override {
-    return {shared_->requests.load(), shared_->not_found.load(), shared_->refused.load(),
+    return {shared_->http.requests.load(), shared_->not_found.load(), shared_->http.refused.load(),
             shared_->host_info.load()};
   }
 
  private:
-  void accept() {
-    acceptor_.async_accept([this](boost::system::error_code ec, tcp::socket socket) {
-      if (ec == asio::error::operation_aborted) return;
-      if (ec) {  // out of file descriptors, say: try again shortly rather than spin
-        ++shared_->refused;
-        retry_.expires_after(std::chrono::milliseconds(100));
-        retry_.async_wait([this](boost::system::error_code e) {
-          if (!e) accept();
-        });
-        return;
-      }
-      if (shared_->connections.load() >= kMaxConnections) {
-        ++shared_->refused;
-        socket.close(ec);
-      } else {
-        std::make_shared<Connection>(std::move(socket), shared_)->read();
-      }
-      accept();
-    });
-  }
-
   std::shared_ptr<Shared> shared_;
   asio::io_context io_{1};
-  tcp::acceptor acceptor_;
-  asio::steady_timer retry_{io_};
-  std::uint16_t port_ = 0;
+  TcpListener listener_{io_};
   std::thread thread_;  // last: runs once the rest is built
 };
 

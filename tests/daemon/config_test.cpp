@@ -121,7 +121,8 @@ TEST(DaemonConfig, ExampleDocumentsEveryKey) {
        {"name", "embedding_cadence", "late_policy", "max_extrapolation_ms", "file", "state_directory", "status_socket", "log_level",
         "kind", "path", "pace", "loop", "seed", "seconds", "host", "port", "roles", "serial",
         "base_position", "base_rotation_degrees", "driver",
-        "max_datagram_bytes", "optional_bones", "trackers", "head_position", "head_rotation"}) {
+        "max_datagram_bytes", "optional_bones", "trackers", "head_position", "head_rotation", "enabled",
+        "root"}) {
     const std::string lines = "\n" + text.value();
     const std::string k(key);
     EXPECT_NE(lines.find("\n# " + k + ":"), std::string::npos) << key << " is not explained";
@@ -350,6 +351,28 @@ TEST(DaemonConfig, EveryMistakeIsOneLineWithItsLineAndKey) {
     EXPECT_NE(got[i].find(wrong[i]->saying), std::string::npos)
         << got[i] << "\nwants: " << wrong[i]->saying;
   }
+}
+
+TEST(DaemonConfig, Viewer) {
+  const std::string source = "[[source]]\nkind = \"demo\"\n";
+  const DaemonConfig defaults = parsed(source);
+  EXPECT_TRUE(defaults.viewer.enabled);
+  EXPECT_EQ(defaults.viewer.host, "127.0.0.1");
+  EXPECT_EQ(defaults.viewer.port, kDefaultViewerPort);
+  EXPECT_EQ(defaults.viewer.root, "");
+  const DaemonConfig c = parsed(source + "[viewer]\nenabled = false\nhost = \"::1\"\nport = 0\nroot = \"web\"\n");
+  EXPECT_FALSE(c.viewer.enabled);
+  EXPECT_EQ(c.viewer.host, "::1");
+  EXPECT_EQ(c.viewer.port, 0);
+  EXPECT_EQ(c.viewer.root, "/etc/sparsebody/web");
+  EXPECT_EQ(error_of(source + "[viewer]\nhost = \"pc.local\"\n"),
+            kFile + ":4: viewer.host: \"pc.local\" is not an IP address; give \"127.0.0.1\" (this "
+                    "machine only) or \"0.0.0.0\" (the LAN too, see docs/security.md)");
+  EXPECT_NE(error_of(source + "[viewer]\nport = 70000\n").find(":4: viewer.port: 70000 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of(source + "[viewer]\nopen = true\n").find(":4: viewer.open: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error_of("viewer = 1\n" + source).find(":1: viewer: expected a table"), std::string::npos);
 }
 
 TEST(DaemonConfig, NoSource) {

@@ -25,6 +25,7 @@
 #include "tests/support/process.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/udp_receiver.hpp"
+#include "tests/support/ws_client.hpp"
 
 namespace sparsebody {
 namespace {
@@ -187,7 +188,7 @@ TEST(Daemon, SighupWithABadConfigKeepsRunningAndSigtermStopsWithinASecond) {
   d.process->signal(SIGHUP);
   ASSERT_TRUE(testing::eventually([&] { return read(d.log).find("reload failed") != std::string::npos; }, 5s))
       << read(d.log);
-  EXPECT_NE(read(d.log).find("sparsebodyd.toml:10: publish[2].port: 70000 is out of range"), std::string::npos)
+  EXPECT_NE(read(d.log).find("sparsebodyd.toml:12: publish[2].port: 70000 is out of range"), std::string::npos)
       << read(d.log);
   EXPECT_TRUE(d.process->running());
   const auto before = osc.lines().size();
@@ -338,7 +339,7 @@ TEST(Daemon, ReplaysADeviceCaptureAsASourceIntoABvh) {
   const auto rc = missing.process->wait(10s);
   ASSERT_TRUE(rc.has_value());
   EXPECT_NE(*rc, 0);
-  EXPECT_NE(read(missing.log).find("sparsebodyd.toml:3: source: " + (dir.path() / "missing.pcap").string()),
+  EXPECT_NE(read(missing.log).find("sparsebodyd.toml:5: source: " + (dir.path() / "missing.pcap").string()),
             std::string::npos)
       << read(missing.log);
 }
@@ -378,7 +379,7 @@ TEST(Daemon, AMissingSourceFileStopsTheStartWithItsLine) {
   testing::TempDir dir;
   Daemon d(dir, daemon_section(dir) + "[[source]]\nkind = \"device-log\"\npath = \"missing.csv\"\n");
   EXPECT_EQ(d.process->wait(10s), 1);
-  EXPECT_NE(read(d.log).find("sparsebodyd.toml:3: source: "), std::string::npos) << read(d.log);
+  EXPECT_NE(read(d.log).find("sparsebodyd.toml:5: source: "), std::string::npos) << read(d.log);
   EXPECT_NE(read(d.log).find("missing.csv"), std::string::npos) << read(d.log);
 }
 
@@ -465,6 +466,73 @@ TEST(Daemon, StaysUnder64MegabytesResident) {
   RecordProperty("peak_resident_kb", static_cast<int>(kb));
   std::cout << "sparsebodyd peak resident memory: " << static_cast<double>(kb) / 1024.0 << " MB\n";
   EXPECT_LT(kb, 64 * 1024);
+  d.process->signal(SIGTERM);
+  EXPECT_EQ(d.process->wait(5s), 0);
+}
+
+}  // namespace
+}  // namespace sparsebody
+
+namespace sparsebody {
+namespace {
+
+using namespace daemon_test;
+
+// The viewer's port, from the line the daemon logs ("web viewer on http://127.0.0.1:N/").
+std::uint16_t viewer_port(const Daemon& d) {
+  const std::string log = read(d.log);
+  const auto at = log.find("web viewer on http://127.0.0.1:");
+  if (at == std::string::npos) return 0;
+  return static_cast<std::uint16_t>(std::stoi(log.substr(at + 31)));
+}
+
+TEST(Daemon, TheWebViewerStreamsTicksAcrossAReload) {
+  testing::TempDir dir;
+  const std::string config = daemon_section(dir) + "[[source]]\nkind = \"demo\"\n";
+  Daemon d(dir, config);
+  ASSERT_TRUE(d.serving()) << read(d.log);
+  const std::uint16_t port = viewer_port(d);
+  ASSERT_NE(port, 0) << read(d.log);
+  testing::WsClient page(port, "http://127.0.0.1:" + std::to_string(port));
+  ASSERT_EQ(page.handshake(), "");
+  const auto hello = page.read_type("hello");
+  ASSERT_TRUE(hello);
+  EXPECT_EQ((*hello)["mode"], "daemon");
+  EXPECT_EQ((*hello)["can_calibrate"], true);
+  EXPECT_EQ((*hello)["rate_hz"], 30.0);
+  const auto tick = page.read_type("tick");
+  ASSERT_TRUE(tick);
+  EXPECT_GT((*tick)["joints"][15 * 3 + 1].get<double>(), 1.0);  // the head, up high
+  EXPECT_FALSE((*tick)["latency_ms"].is_null());
+  const auto status = page.read_type("status");
+  ASSERT_TRUE(status);
+  EXPECT_NE((*status)["text"].get<std::string>().find("viewer:      http://127.0.0.1:"), std::string::npos)
+      << (*status)["text"];
+
+  // A reload: the page keeps its socket, and the next session's ticks arrive on it.
+  write(d.config_path, config + "[model]\nname = \"ik\"\n");
+  d.process->signal(SIGHUP);
+  ASSERT_TRUE(testing::eventually([&] { return read(d.log).find("reloaded") != std::string::npos; }, 10s))
+      << read(d.log);
+  for (int i = 0; i < 60; ++i) ASSERT_TRUE(page.read_type("tick")) << i;
+  const auto after = status_of(d.socket);
+  EXPECT_EQ(after["model"].value("name", ""), "ik");
+  EXPECT_EQ(after["viewer"].value("browsers", 0), 1) << after.dump();
+  EXPECT_GT(after["viewer"].value("ticks_sent", 0), 60) << after.dump();
+
+  // A second daemon on the same port: its viewer is off, said why, and the daemon runs.
+  testing::TempDir dir3;
+  Daemon taken(dir3, "[daemon]\nstatus_socket = \"" + (dir3.path() / "status.sock").string() +
+                         "\"\n[viewer]\nport = " + std::to_string(port) + "\n[[source]]\nkind = \"demo\"\n");
+  ASSERT_TRUE(taken.serving()) << read(taken.log);
+  EXPECT_NE(read(taken.log).find("web viewer off: cannot listen for the web viewer on 127.0.0.1:" +
+                                 std::to_string(port)),
+            std::string::npos)
+      << read(taken.log);
+  const auto off = status_of(taken.socket);
+  EXPECT_FALSE(off["viewer"].value("enabled", true)) << off.dump();
+  taken.process->signal(SIGTERM);
+  EXPECT_EQ(taken.process->wait(5s), 0);
   d.process->signal(SIGTERM);
   EXPECT_EQ(d.process->wait(5s), 0);
 }

@@ -139,8 +139,10 @@ inline void expect_sigterm_stops_within_a_second(Daemon& d) {
   EXPECT_LT(took, 1s) << "SIGTERM took " << std::chrono::duration<double>(took).count() << " s";
 }
 
+// Its own status socket, and the web viewer on any free port: tests run side by side.
 inline std::string daemon_section(const testing::TempDir& dir) {
-  return "[daemon]\nstatus_socket = \"" + (dir.path() / "status.sock").string() + "\"\n";
+  return "[daemon]\nstatus_socket = \"" + (dir.path() / "status.sock").string() + "\"\n" +
+         "[viewer]\nport = 0\n";
 }
 
 }  // namespace sparsebody::daemon_test

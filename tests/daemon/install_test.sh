@@ -42,4 +42,31 @@ case "$info" in
   "$root/share/sparsebody/weights/sparsebody.safetensors:"*) echo "$info" ;;
   *) echo "the installed tool did not use the installed weights: $info"; exit 1 ;;
 esac
+# The web viewer's page and the parts of three.js it loads, found and served by the installed
+# tool from share/sparsebody/viewer, not from this source tree.
+for f in index.html viewer.js style.css node_modules/three/build/three.module.js \
+         node_modules/three/build/three.core.js node_modules/three/examples/jsm/controls/OrbitControls.js; do
+  [ -e "$root/share/sparsebody/viewer/$f" ] || { echo "viewer not installed: $f"; exit 1; }
+done
+for f in "$(dirname "$0")"/../../viewer/web/*.js; do
+  [ -e "$root/share/sparsebody/viewer/$(basename "$f")" ] || { echo "viewer not installed: $(basename "$f")"; exit 1; }
+done
+"$root/bin/sparsebody" demo --out-dir "$stage/demo" --seconds 3 > /dev/null
+env -u SPARSEBODY_VIEWER_DIR "$root/bin/sparsebody" view --bvh "$stage/demo/walk_and_reach.bvh" --port 0 \
+  > "$stage/view.log" 2>&1 &
+view=$!
+for _ in $(seq 300); do grep -q 'http://127.0.0.1:[0-9]*/' "$stage/view.log" && break; sleep 0.1; done
+url="$(grep -o 'http://127.0.0.1:[0-9]*/' "$stage/view.log" | head -1)"
+grep -q "the page: $root/share/sparsebody/viewer" "$stage/view.log" \
+  || { echo "the installed tool did not serve the installed page:"; cat "$stage/view.log"; kill "$view"; exit 1; }
+/usr/bin/python3 - "$url" <<'PY'
+import sys, urllib.request
+for path in ("", "viewer.js", "vendor/three/build/three.module.js", "vendor/three/build/three.core.js",
+             "vendor/three/examples/jsm/controls/OrbitControls.js"):
+    with urllib.request.urlopen(sys.argv[1] + path, timeout=10) as r:
+        assert r.status == 200 and len(r.read()) > 0, path
+print("installed viewer served:", sys.argv[1])
+PY
+kill -INT "$view"
+wait "$view" || true
 echo "install test: ok"

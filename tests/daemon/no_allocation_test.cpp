@@ -1,6 +1,7 @@
 // The daemon's path from sample to datagram allocates nothing per tick: a Session (the
 // daemon's wiring) on the shipped default weights, fed by a device source in real time,
-// publishing VMC, VRChat OSC and plain OSC over real loopback sockets. Every malloc of
+// publishing VMC, VRChat OSC and plain OSC over real loopback sockets and handing each tick
+// to the web viewer's feed (emptied by a thread as the viewer's does). Every malloc of
 // every thread is counted (tests/support/malloc_counter.hpp) while it runs.
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 #include "core/forward_kinematics.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/udp_receiver.hpp"
+#include "viewer/view_publisher.hpp"
 
 namespace sparsebody {
 namespace {
@@ -43,6 +45,17 @@ TEST(DaemonRealTime, ASessionAllocatesNothingWhileItRuns) {
   config.calibration_file = (dir.path() / "none.toml").string();
   auto session = Session::create(config);
   ASSERT_TRUE(session) << session.error().message;
+  auto feed = std::make_shared<ViewFeed>();
+  session.value()->add_publisher(create_view_publisher(feed, "http://127.0.0.1:39545/"));
+  std::atomic<bool> done{false};
+  std::atomic<std::uint64_t> viewed{0};
+  std::thread viewer([&] {
+    ViewTick t;
+    while (!done.load()) {
+      while (feed->pop(t)) viewed.fetch_add(t.joints[15][1] > 0.5f ? 1 : 0);  // a head up high
+      std::this_thread::sleep_for(5ms);
+    }
+  });
   auto snapshot = std::make_unique<SessionSnapshot>();
 
   session.value()->start();
@@ -54,10 +67,17 @@ TEST(DaemonRealTime, ASessionAllocatesNothingWhileItRuns) {
   const long after = testing::allocations();
   session.value()->snapshot(*snapshot);
   ASSERT_TRUE(session.value()->stop());
+  done.store(true);
+  viewer.join();
 
   EXPECT_GE(snapshot->ticks - ticks_before, 80u);  // 3 s at 30 Hz
+  EXPECT_GE(viewed.load(), snapshot->ticks - ticks_before);
+  ASSERT_EQ(session.value()->publishers().size(), 4u);
   for (const auto& pub : session.value()->publishers()) {
-    EXPECT_GT(pub->stats().send.datagrams, 80u) << pub->kind();
+    if (pub->networked())
+      EXPECT_GT(pub->stats().send.datagrams, 80u) << pub->kind();
+    else
+      EXPECT_EQ(pub->stats().ticks, snapshot->ticks) << pub->kind();
     EXPECT_EQ(pub->stats().dropped, 0u) << pub->kind();
   }
   EXPECT_EQ(after - before, 0) << "allocations while " << snapshot->ticks - ticks_before
