@@ -18,6 +18,14 @@ option(SPARSEBODY_WERROR "Treat warnings in project code as errors" ON)
 option(SPARSEBODY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPARSEBODY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SPARSEBODY_SANITIZERS "Build for the sanitizers (skips tests that replace the allocator)" OFF)
+option(SPARSEBODY_FUZZ "Build the fuzz targets with libFuzzer (clang; fuzz/)" OFF)
+if(SPARSEBODY_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SPARSEBODY_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer in every library the targets link, not only in the targets.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Eigen picks its vector kernels at compile time: x86-64's baseline is SSE2 only, about half
 # the speed of AVX2+FMA on the network's products. x86-64-v3 (AVX2, FMA: Intel Haswell and
@@ -83,6 +91,7 @@ add_subdirectory(cli)
 if(SPARSEBODY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(fuzz)  # needs the tests' fixtures for its seeds
 endif()
 if(SPARSEBODY_BUILD_BENCH)
   add_subdirectory(bench)

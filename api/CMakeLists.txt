@@ -24,7 +24,12 @@ set_target_properties(sparsebody_lib PROPERTIES
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
-target_link_options(sparsebody_lib PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+target_link_options(sparsebody_lib PRIVATE "LINKER:--exclude-libs,ALL")
+# Every symbol resolved at link time, but under clang's sanitizers: their runtime is linked
+# into the executable, not into shared libraries.
+if(NOT (SPARSEBODY_SANITIZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
+  target_link_options(sparsebody_lib PRIVATE "LINKER:--no-undefined")
+endif()
 
 # cmake --install: the library, its headers, a CMake package (find_package(sparsebody
 # CONFIG): the target sparsebody::sparsebody) and a pkg-config file. Both are relocatable:

@@ -177,7 +177,7 @@ void register_bench(CLI::App& app, ExitStatus& status) {
       "bench", "Per-tick latency of a model, and of the same network in PyTorch");
   cmd->add_option("--model", o->model, "Model name or weight file")->capture_default_str();
   cmd->add_option("--frames", o->frames, "Ticks to time")
-      ->check(CLI::Range(100, 1000000))
+      ->check(finite_range(100, 1000000))
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->add_flag("--no-torch", o->no_torch, "Skip the PyTorch comparison");

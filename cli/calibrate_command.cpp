@@ -121,9 +121,9 @@ void register_calibrate(CLI::App& app, ExitStatus& status) {
                 "the daemon saves and applies it");
   cmd->add_option("--socket", o->socket, "With --live: the daemon's status socket");
   cmd->add_option("--standing-seconds", o->standing_seconds, "With --live: how long to stand still")
-      ->check(CLI::Range(0.5, 30.0))->capture_default_str();
+      ->check(finite_range(0.5, 30.0))->capture_default_str();
   cmd->add_option("--tpose-seconds", o->tpose_seconds, "With --live: how long to hold the T-pose")
-      ->check(CLI::Range(0.5, 30.0))->capture_default_str();
+      ->check(finite_range(0.5, 30.0))->capture_default_str();
   cmd->callback([o, &status] { status.code = run_calibrate(*o); });
 }
 

@@ -1,8 +1,26 @@
 #include "cli/command.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
+#include <sstream>
 
 namespace sparsebody::cli {
+
+CLI::Validator finite_range(double lo, double hi) {
+  std::ostringstream range;
+  range << "[" << lo << ", " << hi << "]";
+  const std::string allowed = range.str();
+  return CLI::Validator(
+      [lo, hi, allowed](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size()) return "'" + text + "' is not a number";
+        if (!std::isfinite(v) || v < lo || v > hi) return "'" + text + "' is not a finite number in " + allowed;
+        return {};
+      },
+      "NUMBER in " + allowed);
+}
 
 int fail(std::string_view command, const Error& error) {
   std::cerr << "sparsebody " << command << ": error: " << error.message << "\n";

@@ -31,6 +31,10 @@ void register_record(CLI::App& app, ExitStatus& status);
 void register_devices(CLI::App& app, ExitStatus& status);
 void register_view(CLI::App& app, ExitStatus& status);
 
+// A number option's check: the whole text is a number, finite, in [lo, hi]. CLI11's Range
+// lets NaN through (every comparison with it is false), which then hangs or poisons a run.
+CLI::Validator finite_range(double lo, double hi);
+
 // Prints "sparsebody <command>: error: <message>" to stderr and returns 1.
 int fail(std::string_view command, const Error& error);
 

@@ -43,7 +43,7 @@ void register_convert(CLI::App& app, ExitStatus& status) {
   cmd->add_option("--out", o->out, "Output BVH file")->required();
   o->input.add_to(*cmd);
   cmd->add_option("--rate", o->rate, "Resample to this frame rate (default: keep the input's)")
-      ->check(CLI::Range(1.0, 1000.0));
+      ->check(finite_range(1.0, 1000.0));
   cmd->add_option("--out-units", o->out_units, "Length unit of the output: m, cm, mm, in")
       ->capture_default_str();
   cmd->callback([o, &status] { status.code = run_convert(*o); });

@@ -48,15 +48,15 @@ void register_dataset(CLI::App& app, ExitStatus& status) {
   cmd->add_option("--bvh", o->bvh, "A BVH file or a folder searched recursively")->required();
   cmd->add_option("--out", o->out, "Output safetensors file")->required();
   cmd->add_option("--rate", o->options.rate_hz, "Model tick rate")
-      ->check(CLI::Range(1.0, 240.0))
+      ->check(finite_range(1.0, 240.0))
       ->capture_default_str();
   cmd->add_option("--augmentations", o->options.augmentations,
                   "Simulated-device runs per take, each with its own noise and yaw")
-      ->check(CLI::Range(1, 64))
+      ->check(finite_range(1, 64))
       ->capture_default_str();
   cmd->add_option("--validation-fraction", o->options.validation_fraction,
                   "Share of takes held out for validation (by a hash of the take name)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--seed", o->options.seed, "Seed for noise and yaw")->capture_default_str();
   cmd->add_flag("--no-yaw", o->no_yaw, "Keep each take's own heading");

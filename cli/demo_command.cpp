@@ -65,7 +65,7 @@ void register_demo(CLI::App& app, ExitStatus& status) {
       "demo", "Generate a procedural walk-and-reach BVH and simulate the devices for it");
   cmd->add_option("--out-dir", o->out_dir, "Where the demo files go")->capture_default_str();
   cmd->add_option("--seconds", o->seconds, "Length of the motion")
-      ->check(CLI::Range(1.0, 600.0))
+      ->check(finite_range(1.0, 600.0))
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Simulator seed")->capture_default_str();
   cmd->callback([o, &status] { status.code = run_demo(*o); });

@@ -153,12 +153,13 @@ void register_eval(CLI::App& app, ExitStatus& status) {
   cmd->add_option("--cadence", o->cadences,
                   "Embedding cadences (ticks) to score models with a motion embedding at; one "
                   "row each, named 'MODEL (cadence N)'. Default: the file's")
-      ->check(CLI::Range(1, 1000))
+      ->check(finite_range(1, 1000))
       ->delimiter(',');
   cmd->add_flag("--json", o->json, "Print one JSON object keyed by model");
   cmd->add_flag("--all", o->all, "With a dataset file: every clip, not just validation");
   cmd->add_option("--seed", o->seed, "Simulator seed for BVH input")->capture_default_str();
   cmd->add_option("--rate", o->rate, "Tick rate for BVH input (the models' rate)")
+      ->check(finite_range(1.0, 240.0))
       ->capture_default_str();
   cmd->callback([o, &status] { status.code = run_eval(*o); });
 }

@@ -1,11 +1,12 @@
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 
 #include "cli/command.hpp"
-#include "core/text_file.hpp"
 #include "drivers/device_log/device_log_source.hpp"
 #include "tracker/offline_replay.hpp"
 
@@ -29,7 +30,18 @@ int run_features(const FeaturesOptions& o) {
   auto tracker = BodyTracker::create(nullptr, options);
   if (!tracker) return fail("features", tracker.error());
 
+  // Streamed: a long log at a high rate has more feature text than memory (a 1.2 MB log at
+  // 1000 Hz is gigabytes), so it goes out in pieces of about 1 MB. A file is written under
+  // a temporary name and renamed at the end, so that a failed run leaves none.
+  const std::string partial = o.out + ".partial";
+  std::FILE* out = o.out.empty() ? stdout : std::fopen(partial.c_str(), "wb");
+  if (!out) return fail("features", Error{partial + ": cannot open for writing: " + std::strerror(errno)});
+  bool write_failed = false;
   fmt::memory_buffer buf;
+  const auto drain = [&] {
+    if (!write_failed && std::fwrite(buf.data(), 1, buf.size(), out) != buf.size()) write_failed = true;
+    buf.clear();
+  };
   const auto& names = feature_column_names();
   for (std::size_t k = 0; k < kFeatureCount; ++k)
     fmt::format_to(std::back_inserter(buf), "{}{}", k ? "," : "", names[k]);
@@ -39,18 +51,35 @@ int run_features(const FeaturesOptions& o) {
         for (std::size_t k = 0; k < kFeatureCount; ++k)  // shortest exact float text
           fmt::format_to(std::back_inserter(buf), "{}{}", k ? "," : "", tick.features[k]);
         buf.push_back('\n');
+        if (buf.size() > (1u << 20)) drain();
       });
-  if (!replayed) return fail("features", replayed.error());
+  drain();
+  write_failed = std::fflush(out) != 0 || write_failed;
+  const int write_errno = errno;
+  if (!o.out.empty()) write_failed = std::fclose(out) != 0 || write_failed;
+  const auto discard = [&] {
+    if (!o.out.empty()) std::remove(partial.c_str());
+  };
+  if (!replayed) {
+    discard();
+    return fail("features", replayed.error());
+  }
   const OfflineSummary& run = replayed.value();
-  if (run.ticks == 0)
+  if (run.ticks == 0) {
+    discard();
     return fail("features",
                 Error{o.log + ": no tick is covered by all three devices (head, "
                               "left_hand, right_hand); check that the log has all three"});
-  if (o.out.empty()) {
-    std::fwrite(buf.data(), 1, buf.size(), stdout);
-  } else {
-    const Status st = write_text_file(o.out, fmt::to_string(buf));
-    if (!st) return fail("features", st.error());
+  }
+  if (write_failed) {
+    discard();
+    return fail("features", Error{(o.out.empty() ? std::string("standard output") : partial) +
+                                  ": write failed: " + std::strerror(write_errno) + " (disk full?)"});
+  }
+  if (!o.out.empty() && std::rename(partial.c_str(), o.out.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    discard();
+    return fail("features", Error{o.out + ": cannot replace it with " + partial + ": " + why});
   }
   const InputStats& s = run.stats;
   std::uint64_t rejected = 0;
@@ -69,7 +98,7 @@ void register_features(CLI::App& app, ExitStatus& status) {
   cmd->add_option("--log", o->log, "Device log (CSV: t_ns,device,px,py,pz,qw,qx,qy,qz)")
       ->required();
   cmd->add_option("--rate", o->rate, "Tick rate")
-      ->check(CLI::Range(1.0, 1000.0))
+      ->check(finite_range(1.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--format", o->format, "Output format (csv)")->capture_default_str();
   cmd->add_option("--out", o->out, "Write here instead of standard output");

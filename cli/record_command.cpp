@@ -107,7 +107,7 @@ void register_record(CLI::App& app, ExitStatus& status) {
       "record", "Record a live device's raw reports into a usbmon capture (pcap) for decode and replay");
   cmd->add_option("--driver", o->driver, "Which device")->required()->check(CLI::IsMember({"hydra", "polhemus"}));
   cmd->add_option("--out", o->out, "Output capture (pcap, link type 220)")->required();
-  cmd->add_option("--seconds", o->seconds, "How long (default: until Ctrl-C)")->check(CLI::Range(0.0, 86400.0));
+  cmd->add_option("--seconds", o->seconds, "How long (default: until Ctrl-C)")->check(finite_range(0.0, 86400.0));
   cmd->add_option("--serial", o->serial, "Which device, when several are plugged in");
   cmd->callback([o, &status] { status.code = run_record(*o); });
 }

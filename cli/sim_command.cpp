@@ -72,31 +72,32 @@ void register_sim(CLI::App& app, ExitStatus& status) {
   o->input.add_to(*cmd);
   cmd->add_option("--seed", o->seed, "Random seed (same seed, same log)")->capture_default_str();
   cmd->add_option("--head-hz", o->head_hz, "Headset rate")
-      ->check(CLI::Range(1.0, 2000.0))
+      ->check(finite_range(1.0, 2000.0))
       ->capture_default_str();
   cmd->add_option("--hand-hz", o->hand_hz, "Controller rate")
-      ->check(CLI::Range(1.0, 2000.0))
+      ->check(finite_range(1.0, 2000.0))
       ->capture_default_str();
   cmd->add_option("--position-noise-mm", o->position_noise_mm, "Position noise, std dev per axis")
-      ->check(CLI::Range(0.0, 1000.0))
+      ->check(finite_range(0.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--rotation-noise-deg", o->rotation_noise_deg,
                   "Rotation noise, std dev per axis of the rotation vector")
-      ->check(CLI::Range(0.0, 90.0))
+      ->check(finite_range(0.0, 90.0))
       ->capture_default_str();
   cmd->add_option("--jitter-ms", o->jitter_ms,
                   "Timestamp jitter, std dev (clipped to 0.45 of a period)")
-      ->check(CLI::Range(0.0, 1000.0))
+      ->check(finite_range(0.0, 1000.0))
       ->capture_default_str();
   cmd->add_option("--dropout", o->dropout, "Fraction of samples lost in dropouts")
-      ->check(CLI::Range(0.0, 0.99))
+      ->check(finite_range(0.0, 0.99))
       ->capture_default_str();
   cmd->add_option("--dropout-length", o->dropout_length, "Mean dropout burst, in samples")
-      ->check(CLI::Range(1.0, 1e6))
+      ->check(finite_range(1.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--clock-offset-ms", o->clock_offset_ms,
                   "Clock offset of head, left_hand and right_hand (three values)")
       ->expected(3)
+      ->check(finite_range(-1e9, 1e9))  // far from the int64 nanosecond limits
       ->capture_default_str();
   cmd->add_flag("--no-noise", o->no_noise,
                 "Exact poses and timestamps: no noise, jitter or dropouts");

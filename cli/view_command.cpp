@@ -15,6 +15,7 @@
 
 #include "cli/command.hpp"
 #include "cli/replay_input.hpp"
+#include "core/ip_address.hpp"
 #include "mocap/resample.hpp"
 #include "model/model_catalog.hpp"
 #include "tracker/offline_replay.hpp"
@@ -54,6 +55,10 @@ struct Playing {
 int run_view(const ViewOptions& o) {
   if (!(o.speed >= 0.05 && o.speed <= 20.0))
     return fail("view", Error{"--speed " + fmt::format("{}", o.speed) + ": give 0.05 to 20 (1: real time)"});
+  // Browsers reach the page by address: the server refuses host names (docs/security.md).
+  if (!is_ip_address(o.host))
+    return fail("view", Error{"--host " + o.host + ": give an IP address (127.0.0.1: this machine only, "
+                              "0.0.0.0: the LAN too)"});
   auto root = find_web_root(o.root);
   if (!root) return fail("view", root.error());
   auto in = open_replay_input(o.bvh, o.log, o.input, o.seed, Playback{});

@@ -13,6 +13,9 @@
 namespace sparsebody {
 
 enum class DeviceRole : std::size_t { head, left_hand, right_hand };
+// No tracked device is further than this from its origin (metres); a position beyond it is
+// garbage, and squared or summed in the features it would overflow to infinity.
+inline constexpr double kMaxPositionM = 1e4;
 inline constexpr std::size_t kDeviceCount = 3;
 inline constexpr std::array<std::string_view, kDeviceCount> kDeviceNames = {"head", "left_hand",
                                                                             "right_hand"};

@@ -75,12 +75,12 @@ class HttpConnection : public std::enable_shared_from_this<Self> {
                       });
   }
 
-  // For an upgrade: the stream and what was read past the request; the connection ends.
+  // For an upgrade: the stream, taken over; the connection ends. Bytes read past the
+  // request are not passed on: a WebSocket client waits for the 101 before it sends.
   boost::beast::tcp_stream release_stream() {
     stream_.expires_never();
     return std::move(stream_);
   }
-  boost::beast::flat_buffer& buffer() { return buffer_; }
   const boost::beast::tcp_stream& stream() const { return stream_; }
   HttpCounters& counters() { return counters_; }
 

@@ -1,5 +1,7 @@
 #include "core/safetensors.hpp"
 
+#include "core/text_file.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <fstream>
@@ -81,16 +83,15 @@ Status SafetensorsWriter::write(const std::string& path) const {
   for (const Entry& e : entries_)
     out.write(reinterpret_cast<const char*>(e.bytes.data()),
               static_cast<std::streamsize>(e.bytes.size()));
+  out.close();  // not the destructor's: its failure (a full disk) must be seen
   if (!out) return Error{path + ": write failed (disk full?)"};
   return Ok{};
 }
 
 Result<SafetensorsFile> SafetensorsFile::read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path + ": cannot open for reading"};
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                  std::istreambuf_iterator<char>());
-  return parse(std::move(bytes), path);
+  auto bytes = read_binary_file(path);
+  if (!bytes) return bytes.error();
+  return parse(std::move(bytes.value()), path);
 }
 
 Result<SafetensorsFile> SafetensorsFile::parse(std::vector<std::uint8_t> bytes,
@@ -193,15 +194,36 @@ const TensorView* SafetensorsFile::find(const std::string& name) const {
   return it == tensors_.end() ? nullptr : &it->second;
 }
 
+const TensorView* SafetensorsFile::checked(const std::string& name, TensorDtype dtype,
+                                           const std::vector<std::int64_t>& shape,
+                                           Error& error) const {
+  const TensorView* t = find(name);
+  if (!t)
+    error = Error{source_ + ": tensor '" + name + "' is missing"};
+  else if (t->dtype != dtype)
+    error = Error{source_ + ": tensor '" + name + "' is not " + dtype_name(dtype)};
+  else if (t->shape != shape)
+    error = Error{source_ + ": tensor '" + name + "' has shape " + shape_text(t->shape) +
+                  ", expected " + shape_text(shape)};
+  else
+    return t;
+  return nullptr;
+}
+
 Result<std::span<const float>> SafetensorsFile::f32(const std::string& name,
                                                     const std::vector<std::int64_t>& shape) const {
-  const TensorView* t = find(name);
-  if (!t) return Error{source_ + ": tensor '" + name + "' is missing"};
-  if (t->dtype != TensorDtype::f32) return Error{source_ + ": tensor '" + name + "' is not F32"};
-  if (t->shape != shape)
-    return Error{source_ + ": tensor '" + name + "' has shape " + shape_text(t->shape) +
-                 ", expected " + shape_text(shape)};
+  Error error;
+  const TensorView* t = checked(name, TensorDtype::f32, shape, error);
+  if (!t) return error;
   return t->as_f32();
+}
+
+Result<std::span<const std::int32_t>> SafetensorsFile::i32(const std::string& name,
+                                                           const std::vector<std::int64_t>& shape) const {
+  Error error;
+  const TensorView* t = checked(name, TensorDtype::i32, shape, error);
+  if (!t) return error;
+  return t->as_i32();
 }
 
 }  // namespace sparsebody

@@ -64,8 +64,13 @@ class SafetensorsFile {
   // both shapes.
   Result<std::span<const float>> f32(const std::string& name,
                                      const std::vector<std::int64_t>& shape) const;
+  Result<std::span<const std::int32_t>> i32(const std::string& name,
+                                            const std::vector<std::int64_t>& shape) const;
 
  private:
+  const TensorView* checked(const std::string& name, TensorDtype dtype,
+                            const std::vector<std::int64_t>& shape, Error& error) const;
+
   std::string source_;
   std::vector<std::uint8_t> bytes_;
   std::map<std::string, TensorView> tensors_;

@@ -58,8 +58,9 @@ void TcpListener::accept(OnSocket on_socket, std::atomic<std::uint64_t>* errors)
       });
       return;
     }
-    on_socket_(std::move(socket));
+    // Re-armed first: a handler that throws (counted by run_io_thread) stops no accepting.
     accept({}, nullptr);
+    on_socket_(std::move(socket));
   });
 }
 

@@ -1,13 +1,21 @@
 // Whole-file reads and writes with errors that name the path.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/result.hpp"
 
 namespace sparsebody {
 
+// A folder is refused by name ("is a directory"): an ifstream opens one and then fails
+// while reading, which would otherwise surface as an exception or an empty file.
 Result<std::string> read_text_file(const std::string& path);
+Result<std::vector<std::uint8_t>> read_binary_file(const std::string& path);
 Status write_text_file(const std::string& path, const std::string& contents);
+// Writes PATH.partial and renames it over `path`: a crash or a full disk leaves the old
+// file whole, never a cut-off one.
+Status replace_text_file(const std::string& path, const std::string& contents);
 
 }  // namespace sparsebody

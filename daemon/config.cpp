@@ -1,6 +1,5 @@
 #include "daemon/config.hpp"
 
-#include <arpa/inet.h>
 #include <sys/un.h>
 
 #include <algorithm>
@@ -15,6 +14,7 @@
 
 #include <toml++/toml.h>
 
+#include "core/ip_address.hpp"
 #include "core/text_file.hpp"
 #include "model/model_catalog.hpp"
 #include "publish/osc_publisher.hpp"
@@ -551,8 +551,7 @@ void read_viewer(Reader& r, DaemonConfig& c) {
   if (const auto b = r.boolean("enabled")) c.viewer.enabled = *b;
   if (const auto host = r.string("host", "an IP address to listen on, e.g. \"127.0.0.1\"")) {
     // Browsers reach the page by address: the server refuses host names (docs/security.md).
-    in6_addr any{};
-    if (inet_pton(AF_INET, host->c_str(), &any) == 1 || inet_pton(AF_INET6, host->c_str(), &any) == 1)
+    if (is_ip_address(*host))
       c.viewer.host = *host;
     else
       r.report(*r.find("host"), "host",
@@ -1012,10 +1011,6 @@ Result<DaemonConfig> parse_daemon_config(std::string_view text, const std::strin
 }
 
 Result<DaemonConfig> load_daemon_config(const std::string& file) {
-  // An ifstream opens a directory and then reads nothing: name the real reason instead.
-  std::error_code ec;
-  if (fs::is_directory(fs::path(file), ec))
-    return Error{file + ": cannot open for reading: " + std::make_error_code(std::errc::is_a_directory).message()};
   auto text = read_text_file(file);
   if (!text) return text.error();
   return parse_daemon_config(text.value(), file);

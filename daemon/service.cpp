@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -157,7 +158,9 @@ class Service {
   // A session from `config`, publishing to the viewer too when it runs.
   Result<std::unique_ptr<Session>> make_session(const DaemonConfig& config) {
     auto session = Session::create(config);
-    if (session && viewer_) session.value()->add_publisher(create_view_publisher(view_feed_, viewer_->url()));
+    if (session && viewer_)
+      if (Status added = session.value()->add_publisher(create_view_publisher(view_feed_, viewer_->url())); !added)
+        return added.error();
     return session;
   }
 
@@ -190,6 +193,8 @@ class Service {
   nlohmann::json start_calibration(const CalibrationTiming& timing) {
     const auto session = current();
     if (!session) return {{"error", "sparsebodyd is starting; try again in a moment"}};
+    // The running session is about to stop: a calibration started on it would be lost.
+    if (reloading_.load()) return {{"error", "sparsebodyd is reloading its config; try again in a moment"}};
     set_calibration_outcome("", "");
     session->request_calibration(timing);
     spdlog::info("live calibration: stand still for {:.0f} s, then hold a T-pose for {:.0f} s",
@@ -222,6 +227,7 @@ class Service {
     sd_notifyf(0, "RELOADING=1\nMONOTONIC_USEC=%lld",
                static_cast<long long>(monotonic_now() / 1000));
     spdlog::info("reloading {}", file_);
+    reloading_.store(true);
     auto config = load_daemon_config(file_);
     if (!config) {
       log_lines(spdlog::level::err, "reload failed, keeping the running config: ",
@@ -241,6 +247,7 @@ class Service {
       install(std::move(next.value()));
       spdlog::info("reloaded {}", file_);
     }
+    reloading_.store(false);
     sd_notify(0, "READY=1");
   }
 
@@ -322,6 +329,7 @@ class Service {
   }
 
   std::string file_;
+  std::atomic<bool> reloading_{false};  // from reading the new config to installing its session
   std::mutex mutex_;  // guards session_
   std::shared_ptr<Session> session_;
   std::unique_ptr<StatusServer> status_server_;

@@ -185,8 +185,11 @@ Session::Session(DaemonConfig config, std::vector<std::unique_ptr<DeviceSource>>
 
 Session::~Session() { (void)stop(); }
 
-void Session::add_publisher(std::unique_ptr<Publisher> publisher) {
-  if (!thread_.joinable()) publishers_.push_back(std::move(publisher));
+Status Session::add_publisher(std::unique_ptr<Publisher> publisher) {
+  // The pipeline thread reads the list without a lock.
+  if (thread_.joinable()) return Error{"a publisher cannot be added to a running session"};
+  publishers_.push_back(std::move(publisher));
+  return Ok{};
 }
 
 void Session::start() {

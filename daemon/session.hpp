@@ -79,8 +79,8 @@ class Session {
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
-  // One more publisher, after the config's (the web viewer's); before start() only.
-  void add_publisher(std::unique_ptr<Publisher> publisher);
+  // One more publisher, after the config's (the web viewer's); an Error once started.
+  Status add_publisher(std::unique_ptr<Publisher> publisher);
   void start();
   // Stops the pipeline thread and closes the publishers (a recorder completes its file).
   Status stop();

@@ -69,6 +69,8 @@ std::optional<BvhChannel> parse_channel(std::string_view s) {
   return std::nullopt;
 }
 
+constexpr int kMaxJointDepth = 256;
+
 class HierarchyParser {
  public:
   HierarchyParser(std::vector<Token> tokens, std::string_view source)
@@ -137,8 +139,13 @@ class HierarchyParser {
     return true;
   }
 
-  bool parse_joint(BvhDocument& doc, int parent) {
+  bool parse_joint(BvhDocument& doc, int parent, int depth = 0) {
     const int keyword_line = peek().line;
+    // Real skeletons nest about 10 deep; each level is a stack frame here.
+    if (depth >= kMaxJointDepth) {
+      fail("joints nested more than " + std::to_string(kMaxJointDepth) + " deep; not a skeleton");
+      return false;
+    }
     ++pos_;  // ROOT or JOINT
     if (at_end() || peek().text == "{") {
       fail("joint has no name");
@@ -186,7 +193,7 @@ class HierarchyParser {
         if (!parse_channels(doc.joints[index])) return false;
         have_channels = true;
       } else if (t == "JOINT") {
-        if (!parse_joint(doc, index)) return false;
+        if (!parse_joint(doc, index, depth + 1)) return false;
       } else if (t == "End") {
         if (!parse_end_site(doc.joints[index])) return false;
       } else {
@@ -277,13 +284,16 @@ class MotionParser {
       return fail(line_, "expected 'Frames: <count>', found '" + std::string(trim(l)) + "'");
     if (!next_nonblank(l)) return fail(line_, "missing 'Frame Time:' line (file truncated?)");
     const auto ft = value_after(l, "Frame Time:");
-    if (!ft || !std::isfinite(*ft) || *ft <= 0.0 || *ft > 10.0)
-      return fail(line_, "expected 'Frame Time: <seconds>' with a positive value, found '" +
+    // 10 kHz to 0.1 Hz: beyond either, a take is a mistake (1e-300 once gave an empty log).
+    if (!ft || !std::isfinite(*ft) || *ft < 1e-4 || *ft > 10.0)
+      return fail(line_, "expected 'Frame Time: <seconds>' with a positive value of 0.0001 to 10, found '" +
                              std::string(trim(l)) + "'");
     doc.frame_time = *ft;
     const auto n = static_cast<std::size_t>(*frames);
     const std::size_t width = doc.channel_count;
-    doc.values.reserve(n * width);
+    // The count is the file's word: reserve no more than the rest of the file can hold (a
+    // value takes at least two bytes, a digit and a separator).
+    doc.values.reserve(std::min(n * width, (text_.size() - std::min(pos_, text_.size())) / 2));
     for (std::size_t f = 0; f < n; ++f) {
       if (!next_nonblank(l))
         return fail(line_, "Frames: declares " + std::to_string(n) + " frames but the file has " +
@@ -366,8 +376,8 @@ Result<BvhDocument> parse_bvh(std::string_view text, std::string_view source_nam
   std::size_t motion = std::string_view::npos;
   for (std::size_t p = text.find("MOTION"); p != std::string_view::npos;
        p = text.find("MOTION", p + 1)) {
-    const bool starts_line =
-        p == 0 || text[p - 1] == '\n' || text[p - 1] == ' ' || text[p - 1] == '\t';
+    const bool starts_line = p == 0 || text[p - 1] == '\n' || text[p - 1] == ' ' ||
+                             text[p - 1] == '\t' || text[p - 1] == '\r';
     if (starts_line) {
       motion = p;
       break;
@@ -383,6 +393,10 @@ Result<BvhDocument> parse_bvh(std::string_view text, std::string_view source_nam
   HierarchyParser parser(std::move(tokens), source_name);
   auto doc = parser.parse();
   if (!doc) return doc.error();
+  // A MOTION the tokeniser found where the line scan did not (after another separator).
+  if (motion == std::string_view::npos)
+    return Error{src + ":" + std::to_string(parser.motion_line()) +
+                 ": MOTION must start its own line"};
   BvhDocument out = std::move(doc.value());
   std::size_t column = 0;
   for (auto& j : out.joints) {

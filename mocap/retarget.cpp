@@ -274,6 +274,8 @@ Result<std::string> detect_naming_scheme(const BvhDocument& doc) {
   return std::string(m.value().scheme->name);
 }
 
+constexpr double kMaxEffectorErrorM = 0.01;
+
 Result<RetargetResult> retarget_to_canonical(const BvhDocument& doc,
                                              const RetargetOptions& options) {
   auto chosen = choose_scheme(doc, options.scheme);
@@ -411,6 +413,13 @@ Result<RetargetResult> retarget_to_canonical(const BvhDocument& doc,
       report.max_effector_error_m =
           std::max(report.max_effector_error_m, (fk[J(e)] - x[f][J(e)]).norm());
   }
+  // A take that maps at all maps to within micrometres (float rounding); beyond a
+  // centimetre the motion would be garbage written with exit status 0.
+  if (!(report.max_effector_error_m <= kMaxEffectorErrorM))
+    return Error{doc.source + ": retargeted, the head or a wrist lands " +
+                 std::to_string(report.max_effector_error_m) +
+                 " m from where the file puts it (at most 0.01 m is a faithful mapping): its skeleton or "
+                 "motion is not a body this can map; check the file, or give --scheme and --units"};
   return result;
 }
 

@@ -1,5 +1,8 @@
 #include "model/model_file.hpp"
 
+#include <charconv>
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "pipeline/features.hpp"
@@ -58,12 +61,14 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
   else
     return bad("model", "'" + *kind + "' is not sparsebody, lstm or avatarposer");
   const std::string* rate = get("rate_hz");
-  try {
-    m.rate_hz = rate ? std::stod(*rate) : 0.0;
-  } catch (...) {
-    m.rate_hz = 0.0;
+  // The whole text is the number ("30abc" is not 30), and a tick rate the tracker can run.
+  m.rate_hz = 0.0;
+  if (rate) {
+    const auto [end, ec] = std::from_chars(rate->data(), rate->data() + rate->size(), m.rate_hz);
+    if (ec != std::errc() || end != rate->data() + rate->size()) m.rate_hz = 0.0;
   }
-  if (!(m.rate_hz > 0.0 && m.rate_hz < 1000.0)) return bad("rate_hz", "must be a positive rate");
+  if (!(m.rate_hz >= 1.0 && m.rate_hz <= 1000.0))
+    return bad("rate_hz", "'" + (rate ? *rate : std::string()) + "' is not a tick rate of 1 to 1000 Hz");
   if (const std::string* h = get("data_hash")) m.data_hash = *h;
   if (const std::string* w = get("sparsebody_version")) m.written_by = *w;
   if (const std::string* v = get("velocity_source")) {
@@ -121,6 +126,15 @@ Result<ModelFile> parse_model_file(SafetensorsFile file) {
   if (a.window != window)
     return bad("architecture",
                "window must be " + std::to_string(window) + " (the pipeline's window)");
+  // A weight that is not finite would make every body NaN: refused here, by name.
+  for (const auto& [name, t] : file.tensors()) {
+    if (t.dtype != TensorDtype::f32) continue;
+    const auto values = t.as_f32();
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (!std::isfinite(values[i]))
+        return Error{src + ": tensor '" + name + "' holds " + std::to_string(values[i]) + " at element " +
+                     std::to_string(i) + "; the file is corrupt: re-export or re-download it"};
+  }
   m.weights = std::move(file);
   return m;
 }

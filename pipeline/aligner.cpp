@@ -36,7 +36,9 @@ PushResult Aligner::push(const DeviceSample& in) {
   DeviceSample s = in;
   const Vec3& p = s.pose.position;
   const Quat& q = s.pose.orientation;
-  if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()) ||
+  // A position beyond kMaxPositionM counts as not finite: no device reports one.
+  if (!(std::abs(p.x()) <= kMaxPositionM && std::abs(p.y()) <= kMaxPositionM &&
+        std::abs(p.z()) <= kMaxPositionM) ||
       !std::isfinite(q.w()) || !std::isfinite(q.x()) || !std::isfinite(q.y()) ||
       !std::isfinite(q.z())) {
     ++st.rejected_non_finite;
@@ -55,8 +57,15 @@ PushResult Aligner::push(const DeviceSample& in) {
   }
 
   auto& ring = rings_[d];
-  const bool forward_jump = any_sample_ && s.t_ns > latest_ + config_.clock_jump_ns;
-  const bool backward_jump = !ring.empty() && s.t_ns < ring.newest().t_ns - config_.clock_jump_ns;
+  // Timestamps come from outside: the gaps are taken without signed overflow, also near the
+  // int64 limits (a - b as unsigned is exact whenever a > b).
+  const auto gap = [](TimeNs later, TimeNs earlier) {
+    return static_cast<std::uint64_t>(later) - static_cast<std::uint64_t>(earlier);
+  };
+  const auto jump = static_cast<std::uint64_t>(config_.clock_jump_ns);
+  const bool forward_jump = any_sample_ && s.t_ns > latest_ && gap(s.t_ns, latest_) > jump;
+  const bool backward_jump =
+      !ring.empty() && s.t_ns < ring.newest().t_ns && gap(ring.newest().t_ns, s.t_ns) > jump;
   if (forward_jump || backward_jump) {
     ++stats_.clock_jumps;
     reset();

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/text_file.hpp"
+
 #include "core/device_mounting.hpp"
 
 namespace sparsebody {
@@ -116,13 +118,11 @@ Status save_calibration(const std::string& path, const Calibration& c) {
     offsets.insert(std::string(kJointNames[j]), toml::array{o.x(), o.y(), o.z()});
   }
   t.insert("skeleton_offsets_m", std::move(offsets));
-  std::ofstream out(path, std::ios::trunc);
-  if (!out) return Error{path + ": cannot open for writing"};
-  out << "# sparsebody calibration: standing headset height, T-pose controller span and\n"
-         "# the skeleton scaled from them (joint offsets from their parents, metres).\n"
-      << t << "\n";
-  if (!out) return Error{path + ": write failed"};
-  return Ok{};
+  std::ostringstream text;
+  text << "# sparsebody calibration: standing headset height, T-pose controller span and\n"
+          "# the skeleton scaled from them (joint offsets from their parents, metres).\n"
+       << t << "\n";
+  return replace_text_file(path, text.str());
 }
 
 Result<Calibration> load_calibration(const std::string& path) {

@@ -13,7 +13,7 @@ namespace sparsebody {
 struct DeviceInputStats {
   std::uint64_t accepted = 0;
   std::uint64_t renormalised = 0;         // quaternion slightly off unit, repaired
-  std::uint64_t rejected_non_finite = 0;  // NaN or Inf in position or rotation
+  std::uint64_t rejected_non_finite = 0;  // NaN or Inf in position or rotation, or a position beyond kMaxPositionM
   std::uint64_t rejected_quaternion = 0;  // quaternion norm beyond tolerance
   std::uint64_t rejected_out_of_order = 0;
   std::uint64_t rejected_duplicate = 0;

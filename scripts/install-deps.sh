@@ -8,7 +8,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   googletest libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format clang-tidy cppcheck valgrind
+  clang-format clang-tidy cppcheck valgrind clang libclang-rt-14-dev
   libeigen3-dev libhidapi-dev libusb-1.0-0-dev libboost-dev
   libspdlog-dev libfmt-dev liblo-dev liblo-tools libpcap-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libsystemd-dev systemd

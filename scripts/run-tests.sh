@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Sets everything up and runs every test: the development build, then the same suite under
-# AddressSanitizer + UndefinedBehaviorSanitizer, less the Python training tests. Those run
-# in the development pass only: under the sanitizers the smoke run (Python, and the CLI's
-# dataset export, eval and replay) takes about 3.5 minutes, which would put CI over its
-# 30-minute budget on these 2-core machines.
+# Sets everything up and runs every test: the development build (GCC), then the same suite
+# under AddressSanitizer + UndefinedBehaviorSanitizer (clang), less the Python training
+# tests, with each fuzz target run for 10 s on its corpus (docs/fuzzing.md). The training
+# tests run in the development pass only: under the sanitizers the smoke run (Python, and
+# the CLI's dataset export, eval and replay) takes about 3.5 minutes, which would put CI
+# over its 30-minute budget on these 2-core machines.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

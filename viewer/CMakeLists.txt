@@ -7,7 +7,8 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 include(GNUInstallDirs)
 sparsebody_library(sparsebody_viewer STATIC
-  view_tick.cpp view_publisher.cpp view_messages.cpp web_root.cpp view_server.cpp)
+  view_tick.cpp view_publisher.cpp view_messages.cpp web_root.cpp view_access.cpp browser_socket.cpp
+  view_server.cpp)
 file(RELATIVE_PATH SPARSEBODY_BIN_TO_VIEWER "/prefix/${CMAKE_INSTALL_BINDIR}"
   "/prefix/${CMAKE_INSTALL_DATADIR}/sparsebody/viewer")
 set_source_files_properties(web_root.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -25,6 +25,8 @@ void append_number(std::string& out, double v) {
     out += "null";
 }
 
+void append_number(std::string& out, float v) { append_number(out, static_cast<double>(v)); }
+
 void append_points(std::string& out, const std::array<std::array<float, 3>, kJointCount>& points) {
   out += '[';
   for (std::size_t j = 0; j < points.size(); ++j)

@@ -3,14 +3,13 @@
 // second, on a thread of its own (Boost.Beast, asynchronous).
 //
 // It never holds up the pipeline: ticks come through the feed's bounded queue, and each
-// browser has its own queue of at most max_queued_ticks; a browser that reads too slowly
-// loses its oldest ticks (counted, and shown to it), one that takes no data for
+// browser has its own bounded queue (viewer/browser_socket.hpp); a browser that reads too
+// slowly loses its oldest ticks (counted, and shown to it), one that takes no data for
 // stalled_after is closed. At most max_browsers watch at once; more get 503.
 //
-// Only this machine by default (127.0.0.1). A request whose Host header is not an IP
-// address or "localhost" is refused (a web page elsewhere cannot reach the server by
-// rebinding a DNS name to 127.0.0.1), and so is a WebSocket whose Origin is not the page's
-// own (another site open in the browser cannot read the stream or start a calibration).
+// Only this machine by default (127.0.0.1). Requests are checked by viewer/view_access.hpp
+// (Host an IP address or localhost, a WebSocket's Origin the page's own), and the page may
+// not be framed by another site.
 #pragma once
 
 #include <chrono>
@@ -59,6 +58,7 @@ struct ViewServerStats {
   std::uint64_t ticks_sent = 0;     // to browsers, summed over them
   std::uint64_t ticks_dropped = 0;  // for slow browsers, summed over them
   std::uint64_t stalled = 0;        // browsers closed for taking no data
+  std::int64_t queued = 0;          // messages waiting to be written, summed over browsers
 };
 
 class ViewServer {
@@ -75,12 +75,5 @@ class ViewServer {
   // Closes every socket and ends the thread; the destructor does it too.
   virtual void stop() noexcept = 0;
 };
-
-// Whether a request's Host header may reach a server listening on `listen_host`: an IP
-// literal or "localhost" (with or without a port), and only a loopback one when the server
-// listens on loopback.
-bool allowed_view_host(std::string_view host_header, std::string_view listen_host);
-// Whether a WebSocket's Origin (empty: none, as non-browser clients send) is the page's own.
-bool allowed_view_origin(std::string_view origin, std::string_view host_header);
 
 }  // namespace sparsebody

@@ -38,7 +38,7 @@ enum class PushResult : std::uint8_t {
   accepted,
   repaired,                   // accepted after renormalising a slightly non-unit quaternion
   accepted_after_clock_jump,  // its time jumped by a second or more: a new stream began
-  rejected_non_finite,        // NaN or infinity in the pose
+  rejected_non_finite,        // NaN or infinity in the pose, or a position beyond 10 km
   rejected_quaternion,        // a rotation far from unit length
   rejected_out_of_order,      // older than the device's previous sample
   rejected_duplicate,         // the same time as the device's previous sample

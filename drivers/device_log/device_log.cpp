@@ -92,6 +92,9 @@ Result<std::vector<DeviceSample>> parse_device_log(std::string_view text, std::s
         return fail(std::string(kNames[i]) + " '" + std::string(f[i + 2]) + "' is not a number");
       if (!std::isfinite(v[i]))
         return fail(std::string(kNames[i]) + " is not finite ('" + std::string(f[i + 2]) + "')");
+      if (i < 3 && std::abs(v[i]) > kMaxPositionM)
+        return fail(std::string(kNames[i]) + " " + std::string(f[i + 2]) + " is beyond " +
+                    std::to_string(static_cast<int>(kMaxPositionM)) + " m of the origin; positions are metres");
     }
     sample.pose.position = Vec3(v[0], v[1], v[2]);
     sample.pose.orientation = Quat(v[3], v[4], v[5], v[6]);

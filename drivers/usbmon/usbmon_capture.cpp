@@ -4,20 +4,39 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdio>
 
 namespace sparsebody {
+
+// A capture file, or one in memory (the fuzzer's input, read through fmemopen exactly as a
+// file is).
+struct PcapInput {
+  std::string name;
+  std::span<const std::uint8_t> bytes;  // empty: `name` is the file
+  bool in_memory = false;
+};
+
 namespace {
 
 // Records looked at to tell the header size; a capture's first events are enough.
 constexpr int kRecordsToProbe = 256;
 constexpr std::size_t kIsoDescriptorBytes = 16;
 
-Result<pcap_t*> open_pcap(const std::string& path) {
+Result<pcap_t*> open_pcap(const PcapInput& in) {
   std::array<char, PCAP_ERRBUF_SIZE> error{};
-  pcap_t* p = pcap_open_offline_with_tstamp_precision(path.c_str(), PCAP_TSTAMP_PRECISION_NANO,
-                                                      error.data());
+  pcap_t* p = nullptr;
+  if (!in.in_memory) {
+    p = pcap_open_offline_with_tstamp_precision(in.name.c_str(), PCAP_TSTAMP_PRECISION_NANO, error.data());
+  } else if (std::FILE* f = in.bytes.empty() ? nullptr
+                                              : fmemopen(const_cast<std::uint8_t*>(in.bytes.data()),
+                                                         in.bytes.size(), "rb")) {
+    p = pcap_fopen_offline_with_tstamp_precision(f, PCAP_TSTAMP_PRECISION_NANO, error.data());
+    if (p == nullptr) std::fclose(f);  // on success pcap_close closes it
+  } else {
+    std::snprintf(error.data(), error.size(), "empty");
+  }
   if (p == nullptr)
-    return Error{path + ": not a readable pcap or pcapng capture (" + std::string(error.data()) +
+    return Error{in.name + ": not a readable pcap or pcapng capture (" + std::string(error.data()) +
                  "); record one with `tcpdump -i usbmonN -w FILE` or Wireshark on usbmonN"};
   return p;
 }
@@ -44,8 +63,15 @@ UsbmonCapture::UsbmonCapture(UsbmonCapture&&) noexcept = default;
 UsbmonCapture& UsbmonCapture::operator=(UsbmonCapture&&) noexcept = default;
 UsbmonCapture::~UsbmonCapture() = default;
 
-Result<UsbmonCapture> UsbmonCapture::open(const std::string& path) {
-  auto probe = open_pcap(path);
+Result<UsbmonCapture> UsbmonCapture::open(const std::string& path) { return open_input({path, {}, false}); }
+
+Result<UsbmonCapture> UsbmonCapture::open_bytes(std::span<const std::uint8_t> bytes, const std::string& name) {
+  return open_input({name, bytes, true});
+}
+
+Result<UsbmonCapture> UsbmonCapture::open_input(const PcapInput& in) {
+  const std::string& path = in.name;
+  auto probe = open_pcap(in);
   if (!probe) return probe.error();
   const int link = pcap_datalink(probe.value());
   if (link != kLinkTypeUsbLinux && link != kLinkTypeUsbLinuxMmapped) {
@@ -64,7 +90,7 @@ Result<UsbmonCapture> UsbmonCapture::open(const std::string& path) {
   }
   pcap_close(probe.value());
 
-  auto p = open_pcap(path);
+  auto p = open_pcap(in);
   if (!p) return p.error();
   UsbmonCapture c;
   c.pcap_.reset(p.value());
@@ -81,9 +107,9 @@ bool UsbmonCapture::next(UsbEvent& out) {
     ++records_;
     const std::span<const std::uint8_t> r(bytes, record->caplen);
     const auto h = parse_usbmon_header(r, header_bytes_);
-    // Seconds before 1970, or so late that nanoseconds would not fit in int64 (2262),
-    // cannot come from usbmon: not an event.
-    if (!h || h->ts_sec < 0 || h->ts_sec >= INT64_MAX / kNsPerSecond) {
+    // Seconds before 1970, or so late that nanoseconds would not fit in int64 (2262), or
+    // microseconds beyond a second, cannot come from usbmon: not an event.
+    if (!h || h->ts_sec < 0 || h->ts_sec >= INT64_MAX / kNsPerSecond - 1 || h->ts_usec < 0 || h->ts_usec >= 1'000'000) {
       ++malformed_;
       continue;
     }

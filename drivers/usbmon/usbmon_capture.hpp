@@ -27,10 +27,14 @@ struct UsbEvent {
   bool cut = false;                    // the transfer carried more than `data`
 };
 
+struct PcapInput;  // usbmon_capture.cpp
+
 class UsbmonCapture {
  public:
   // Refuses what is not a pcap/pcapng file, or a capture of something other than USB.
   static Result<UsbmonCapture> open(const std::string& path);
+  // The same from bytes in memory, which must outlive the capture; `name` for messages.
+  static Result<UsbmonCapture> open_bytes(std::span<const std::uint8_t> bytes, const std::string& name);
 
   UsbmonCapture(UsbmonCapture&&) noexcept;
   UsbmonCapture& operator=(UsbmonCapture&&) noexcept;
@@ -46,6 +50,7 @@ class UsbmonCapture {
 
  private:
   UsbmonCapture() = default;
+  static Result<UsbmonCapture> open_input(const PcapInput& in);
   struct Closer {
     void operator()(pcap_t* p) const;
   };

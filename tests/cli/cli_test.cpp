@@ -83,6 +83,24 @@ TEST_F(CliTest, SimBadInputIsOneLineNamingFileAndLine) {
   EXPECT_NE(bad_units.output.find("--units 'furlong'"), std::string::npos);
 }
 
+// Numbers from the command line are whole, finite and in range: NaN passed CLI11's own range
+// checks (a NaN clock offset made every timestamp INT64_MIN), as did a zero rate (a hang).
+TEST_F(CliTest, NumberOptionsRefuseNanAndOutOfRangeValues) {
+  const std::string bvh = write("walk.bvh", testing::make_source_bvh(make_demo_motion(1.0, 30.0), testing::lafan1_spec()));
+  for (const char* bad : {"--clock-offset-ms nan 0 0", "--clock-offset-ms 1e300 0 0", "--head-hz nan",
+                                "--head-hz 72abc", "--jitter-ms inf"}) {
+    const CliRun r = run("sim --bvh " + bvh + " --out " + path("x.csv") + " " + bad);
+    EXPECT_NE(r.code, 0) << bad << ": " << r.output;
+    EXPECT_NE(r.output.find("is not a"), std::string::npos) << bad << ": " << r.output;
+    EXPECT_FALSE(fs::exists(path("x.csv"))) << bad;
+  }
+  for (const char* rate : {"0", "-30", "1e-300", "nan"}) {
+    const CliRun r = run("eval --data " + bvh + " --rate " + rate);
+    EXPECT_NE(r.code, 0) << rate << ": " << r.output;
+    EXPECT_NE(r.output.find("--rate"), std::string::npos) << rate << ": " << r.output;
+  }
+}
+
 TEST_F(CliTest, ConvertWritesCanonicalBvhThatReadsBack) {
   const std::string bvh = write("bn.bvh", testing::make_source_bvh(make_demo_motion(2.0, 30.0),
                                                                    testing::bandai_namco_spec()));

@@ -3,8 +3,10 @@
 // on simulated logs from seeds and motions no other test uses.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "core/rotation.hpp"
@@ -131,6 +133,32 @@ TEST(FeaturesCli, BadLogsFailClearly) {
   EXPECT_NE(run("features --log " + one, out), 0);
   EXPECT_NE(out.find("all three"), std::string::npos) << out;
   EXPECT_NE(run("features --log " + one + " --format npy", out), 0);
+}
+
+// Output that cannot be written is an error, not exit 0 with a short file, and a file is
+// written whole or not at all.
+TEST(FeaturesCli, AFailedWriteIsAnErrorAndLeavesNoFile) {
+  const testing::TempDir temp;
+  const fs::path& dir = temp.path();
+  const std::string log = (dir / "log.csv").string();
+  ASSERT_TRUE(write_device_log(log, simulate_devices(make_demo_motion(3.0, 50.0), default_simulator_settings())).ok());
+  const std::string target = (dir / "features.csv").string();
+  fs::create_directory(target + ".partial");  // cannot be opened as the temporary file
+  std::string out;
+  EXPECT_NE(run("features --log " + log + " --out " + target, out), 0);
+  EXPECT_NE(out.find("features.csv.partial: cannot open for writing"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(target));
+  fs::remove(target + ".partial");
+  ASSERT_EQ(run("features --log " + log + " --out " + target, out), 0) << out;
+  EXPECT_TRUE(fs::exists(target));
+  EXPECT_FALSE(fs::exists(target + ".partial"));
+  // Standard output on a full disk (/dev/full refuses every write).
+  const std::string err = (dir / "err.txt").string();
+  const int code = std::system((std::string(SPARSEBODY_CLI) + " features --log " + log + " --rate 240 > /dev/full 2> " + err).c_str());
+  EXPECT_NE(code, 0);
+  std::ifstream e(err);
+  const std::string said((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("standard output: write failed"), std::string::npos) << said;
 }
 
 TEST(CalibrateCli, WritesACalibrationFile) {

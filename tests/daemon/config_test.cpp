@@ -74,6 +74,24 @@ TEST(DaemonConfig, ExampleRunsTheDemo) {
   EXPECT_EQ(c.publishers[1].port, 9100);
 }
 
+// The README's main command (scripts/run-demo.sh) runs the daemon on scripts/run-demo.toml
+// and tells the user to open the viewer at 127.0.0.1:39545: the config must serve it there.
+TEST(DaemonConfig, TheDemoConfigServesTheViewerWhereTheReadmeSays) {
+  const std::string scripts = std::string(SPARSEBODY_SOURCE_DIR) + "/scripts/";
+  for (const char* file : {"run-demo.toml", "run-vrchat.toml"}) {
+    auto r = load_daemon_config(scripts + file);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(r.value().viewer.enabled) << file;
+    EXPECT_EQ(r.value().viewer.host, "127.0.0.1") << file;
+    EXPECT_EQ(r.value().viewer.port, 39545) << file;
+  }
+  for (const std::string& doc : {scripts + "run-demo.sh", std::string(SPARSEBODY_SOURCE_DIR) + "/README.md"}) {
+    auto text = read_text_file(doc);
+    ASSERT_TRUE(text.ok()) << text.error().message;
+    EXPECT_NE(text.value().find("http://127.0.0.1:39545/"), std::string::npos) << doc;
+  }
+}
+
 TEST(DaemonConfig, ExampleCommentedOutExamplesAreValid) {
   auto text = read_text_file(kExample);
   ASSERT_TRUE(text.ok());
@@ -620,7 +638,7 @@ TEST(DaemonConfig, UnreadableFile) {
   EXPECT_EQ(r.error().message, missing + ": cannot open for reading: No such file or directory");
   auto d = load_daemon_config(::testing::TempDir());
   ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().message, ::testing::TempDir() + ": cannot open for reading: Is a directory");
+  EXPECT_EQ(d.error().message, ::testing::TempDir() + ": cannot open for reading: Is a directory; give a file");
 }
 
 TEST(DaemonConfig, ConfigSpellings) {

@@ -509,16 +509,33 @@ TEST(Daemon, TheWebViewerStreamsTicksAcrossAReload) {
   EXPECT_NE((*status)["text"].get<std::string>().find("viewer:      http://127.0.0.1:"), std::string::npos)
       << (*status)["text"];
 
-  // A reload: the page keeps its socket, and the next session's ticks arrive on it.
+  // A reload: the page keeps its socket, and the next session's ticks arrive on it (its
+  // tick numbers start again from 0).
+  std::uint64_t before = 0;
+  for (int i = 0; i < 30; ++i) {
+    const auto t = page.read_type("tick");
+    ASSERT_TRUE(t);
+    before = (*t)["index"].get<std::uint64_t>();
+  }
+  ASSERT_GT(before, 30u);
   write(d.config_path, config + "[model]\nname = \"ik\"\n");
   d.process->signal(SIGHUP);
   ASSERT_TRUE(testing::eventually([&] { return read(d.log).find("reloaded") != std::string::npos; }, 10s))
       << read(d.log);
-  for (int i = 0; i < 60; ++i) ASSERT_TRUE(page.read_type("tick")) << i;
+  bool new_stream = false;
+  for (int i = 0; i < 600 && !new_stream; ++i) {
+    const auto t = page.read_type("tick");
+    ASSERT_TRUE(t) << i;
+    new_stream = (*t)["index"].get<std::uint64_t>() < before;
+  }
+  EXPECT_TRUE(new_stream) << "no tick of the new session reached the page";
   const auto after = status_of(d.socket);
   EXPECT_EQ(after["model"].value("name", ""), "ik");
   EXPECT_EQ(after["viewer"].value("browsers", 0), 1) << after.dump();
-  EXPECT_GT(after["viewer"].value("ticks_sent", 0), 60) << after.dump();
+  bool view_published = false;
+  for (const auto& p : after["publishers"])
+    view_published = view_published || (p.value("kind", "") == "view" && p.value("ticks", 0) > 0);
+  EXPECT_TRUE(view_published) << after.dump();
 
   // A second daemon on the same port: its viewer is off, said why, and the daemon runs.
   testing::TempDir dir3;

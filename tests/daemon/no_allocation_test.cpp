@@ -46,7 +46,7 @@ TEST(DaemonRealTime, ASessionAllocatesNothingWhileItRuns) {
   auto session = Session::create(config);
   ASSERT_TRUE(session) << session.error().message;
   auto feed = std::make_shared<ViewFeed>();
-  session.value()->add_publisher(create_view_publisher(feed, "http://127.0.0.1:39545/"));
+  ASSERT_TRUE(session.value()->add_publisher(create_view_publisher(feed, "http://127.0.0.1:39545/")));
   std::atomic<bool> done{false};
   std::atomic<std::uint64_t> viewed{0};
   std::thread viewer([&] {
@@ -77,7 +77,7 @@ TEST(DaemonRealTime, ASessionAllocatesNothingWhileItRuns) {
     if (pub->networked())
       EXPECT_GT(pub->stats().send.datagrams, 80u) << pub->kind();
     else
-      EXPECT_EQ(pub->stats().ticks, snapshot->ticks) << pub->kind();
+      EXPECT_GE(pub->stats().ticks, snapshot->ticks) << pub->kind();  // the snapshot is from before stop()
     EXPECT_EQ(pub->stats().dropped, 0u) << pub->kind();
   }
   EXPECT_EQ(after - before, 0) << "allocations while " << snapshot->ticks - ticks_before

@@ -200,6 +200,27 @@ TEST(BvhReader, OtherMalformedInputs) {
   EXPECT_NE(error_of(text).find("MOTION"), std::string::npos);
 }
 
+// What an outside probe found crashing the reader, each now a one-line refusal.
+TEST(BvhReader, HostileShapesAreRefusedNotCrashedOn) {
+  std::string text(kTwoJoints);
+  // MOTION after a separator the line scan did not take (a brace; before, a carriage
+  // return too): the reader once looked for its line before the start of the buffer.
+  text.replace(text.find("}\nMOTION"), 8, "}\rMOTION");
+  EXPECT_NE(error_of(text).find("test.bvh:15: expected MOTION"), std::string::npos) << error_of(text);
+  text = kTwoJoints;
+  text.replace(text.find("}\nMOTION"), 8, "}MOTION");
+  EXPECT_NE(error_of(text).find("MOTION must start its own line"), std::string::npos) << error_of(text);
+  // Nesting deep enough to overflow the stack of a recursive parser.
+  std::string deep = "HIERARCHY\nROOT j0\n{\nOFFSET 0 0 0\n";
+  for (int i = 1; i < 200000; ++i) deep += "JOINT j" + std::to_string(i) + "\n{\nOFFSET 0 0 0\n";
+  EXPECT_NE(error_of(deep).find("nested more than 256 deep"), std::string::npos);
+  // A frame count the file cannot hold is not reserved for (it once threw bad_alloc).
+  text = kTwoJoints;
+  text.replace(text.find("Frames: 2"), 9, "Frames: 99999999");
+  EXPECT_NE(error_of(text).find("declares 99999999 frames but the file has 2"), std::string::npos)
+      << error_of(text);
+}
+
 TEST(BvhReader, MissingFileNamesThePath) {
   auto r = read_bvh_file("/nonexistent/walk.bvh");
   ASSERT_FALSE(r.ok());

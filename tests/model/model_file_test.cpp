@@ -46,6 +46,15 @@ TEST(ModelFile, LoadsTheFixture) {
   EXPECT_EQ(error_of(bytes()), "");
 }
 
+TEST(ModelFile, AFolderIsRefusedByName) {
+  // An ifstream opens a folder; reading it once threw out of the loader.
+  const std::string dir = ::testing::TempDir();
+  auto r = load_model_file(dir);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find(": cannot open for reading: Is a directory; give a file"), std::string::npos)
+      << r.error().message;
+}
+
 TEST(ModelFile, RefusesTruncatedFiles) {
   auto b = bytes();
   EXPECT_NE(error_of({b.begin(), b.begin() + 4}).find("shorter than its 8-byte header"),
@@ -73,6 +82,22 @@ TEST(ModelFile, RefusesCorruptHeaders) {
   b = bytes();
   replace_in_header(b, "sparsebody-model", "sparsebody-other");
   EXPECT_NE(error_of(b).find("'format'"), std::string::npos);
+  // A rate is the whole text and one the tracker can run: once "30ab" read as 30, and a
+  // tiny rate hung the replay.
+  for (const char* rate : {"\"30ab\"", "\"1e-9\"", "\"-30.\"", "\"0.00\"", "\"nan0\""}) {
+    b = bytes();
+    replace_in_header(b, "\"30.0\"", rate);
+    EXPECT_NE(error_of(b).find("is not a tick rate of 1 to 1000 Hz"), std::string::npos) << rate << ": " << error_of(b);
+  }
+}
+
+TEST(ModelFile, RefusesAWeightThatIsNotFinite) {
+  auto b = bytes();
+  const std::size_t data = 8 + header_length(b);
+  const std::uint32_t nan = 0x7fc00000u;  // a quiet NaN, little-endian
+  for (int i = 0; i < 4; ++i) b[data + 4 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(nan >> (8 * i));
+  const std::string e = error_of(b);
+  EXPECT_NE(e.find("holds nan at element 1; the file is corrupt"), std::string::npos) << e;
 }
 
 TEST(ModelFile, RefusesWrongShapesAndMissingTensors) {

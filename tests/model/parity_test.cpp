@@ -34,7 +34,8 @@ Fixture load(const std::string& name) {
   }
   for (std::size_t j = 0; j < kJointCount; ++j)
     x.skeleton.offsets[j] =
-        Vec3(skel->as_f32()[3 * j], skel->as_f32()[3 * j + 1], skel->as_f32()[3 * j + 2]);
+        Vec3(static_cast<double>(skel->as_f32()[3 * j]), static_cast<double>(skel->as_f32()[3 * j + 1]),
+             static_cast<double>(skel->as_f32()[3 * j + 2]));
   return x;
 }
 

@@ -126,6 +126,9 @@ TEST(Aligner, RejectsAndCountsBadSamplesWithoutStopping) {
   Pose inf = ok;
   inf.orientation.x() = std::numeric_limits<double>::infinity();
   EXPECT_EQ(al.push({2000, DeviceRole::head, inf}), PushResult::rejected_non_finite);
+  Pose far = ok;
+  far.position.x() = 1e300;  // finite, but squared in the features it is not
+  EXPECT_EQ(al.push({2000, DeviceRole::head, far}), PushResult::rejected_non_finite);
   Pose scaled = ok;
   scaled.orientation.coeffs() *= 1.005;
   EXPECT_EQ(al.push({3000, DeviceRole::head, scaled}), PushResult::renormalised);
@@ -143,8 +146,22 @@ TEST(Aligner, RejectsAndCountsBadSamplesWithoutStopping) {
   EXPECT_EQ(s.renormalised, 1u);
   EXPECT_EQ(s.rejected_duplicate, 1u);
   EXPECT_EQ(s.rejected_out_of_order, 1u);
-  EXPECT_EQ(s.rejected_non_finite, 2u);
+  EXPECT_EQ(s.rejected_non_finite, 3u);
   EXPECT_EQ(s.rejected_quaternion, 2u);
+}
+
+// Timestamps near the int64 limits: the clock-jump test once overflowed (undefined
+// behaviour, caught by UBSan); now a jump across the whole range is a jump.
+TEST(Aligner, TimestampsAtTheInt64LimitsAreJumpsNotOverflows) {
+  Aligner al;
+  const Pose ok{Vec3(0, 1.6, 0), Quat::Identity()};
+  constexpr TimeNs kMax = std::numeric_limits<TimeNs>::max();
+  constexpr TimeNs kMin = std::numeric_limits<TimeNs>::min();
+  EXPECT_EQ(al.push({kMax - 10, DeviceRole::head, ok}), PushResult::accepted);
+  EXPECT_EQ(al.push({kMax, DeviceRole::head, ok}), PushResult::accepted);
+  EXPECT_EQ(al.push({kMin, DeviceRole::head, ok}), PushResult::accepted_after_reset);
+  EXPECT_EQ(al.push({kMax, DeviceRole::left_hand, ok}), PushResult::accepted_after_reset);
+  EXPECT_EQ(al.stats().clock_jumps, 2u);
 }
 
 TEST(Aligner, ClockJumpsResetTheBufferAndTicksResume) {

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/rotation.hpp"
+#include "core/text_file.hpp"
 #include "../support/offline_alignment.hpp"
 #include "drivers/simulated/device_simulator.hpp"
 #include "../support/temp_dir.hpp"
@@ -98,6 +99,30 @@ TEST_F(CalibrationFile, SavesAndLoadsExactly) {
   EXPECT_TRUE(back.value().span_measured);
   for (std::size_t j = 0; j < kJointCount; ++j)
     EXPECT_EQ(back.value().skeleton.offsets[j], c.skeleton.offsets[j]) << j;
+}
+
+// A save that cannot complete is an error and leaves the previous calibration whole: it is
+// written to a temporary name and renamed. (Once a full disk gave a short file and "saved".)
+TEST_F(CalibrationFile, AFailedSaveLeavesTheOldFileWhole) {
+  Calibration c;
+  c.headset_height_m = 1.71;
+  c.controller_span_m = 1.62;
+  c.skeleton = skeleton_for(1.71, 1.62);
+  ASSERT_TRUE(save_calibration(path, c).ok());
+  std::filesystem::create_directory(path + ".partial");  // the temporary file cannot be made
+  Calibration other = c;
+  other.headset_height_m = 1.5;
+  const Status failed = save_calibration(path, other);
+  ASSERT_FALSE(failed.ok());
+  EXPECT_NE(failed.error().message.find("calibration.toml.partial"), std::string::npos) << failed.error().message;
+  auto back = load_calibration(path);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back.value().headset_height_m, 1.71);
+  // A full disk (Linux's /dev/full refuses every write with ENOSPC) is an error, not a
+  // silently short file.
+  const Status full = write_text_file("/dev/full", std::string(1 << 16, 'x'));
+  ASSERT_FALSE(full.ok());
+  EXPECT_NE(full.error().message.find("disk full"), std::string::npos) << full.error().message;
 }
 
 TEST_F(CalibrationFile, BadFilesGiveClearErrors) {

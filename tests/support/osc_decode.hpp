@@ -56,7 +56,7 @@ inline bool decode_osc_message(const std::byte* data, std::size_t size, OscMessa
       case 'f': {
         float v;
         std::memcpy(&v, raw, sizeof v);
-        a.f = v;
+        a.f = static_cast<double>(v);
         break;
       }
       case 's': a.s = static_cast<const char*>(raw); break;

@@ -379,6 +379,12 @@ try {
     if (rw && rc) figures.right_wrist_to_controller_m = round(dist(rw, rc), 4);
   }
 
+  // The latency plot has figures from the daemon (a file's ticks carry none).
+  figures.latency_samples = last.latencySamples ?? null;
+  if (hello.mode === 'daemon' && !(last.latencySamples > 0)) {
+    fail(`the latency plot shows no samples (latencySamples ${last.latencySamples}) though the daemon sends latency_ms`);
+  }
+
   // The body is on screen, not only in the scene: pixels of the estimate's colour (light
   // blue, shaded) in the 3D view of a screenshot, decoded by the page's own canvas. The
   // legend's swatch has fewer than 100 of them.

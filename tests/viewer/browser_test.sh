@@ -70,8 +70,19 @@ echo "== sparsebodyd replaying the demo"
 pids+=($!)
 url="$(url_from "$work/daemon.log" "${pids[0]}")"
 echo "viewer at $url"
-node "$src/tests/viewer/browser_check.mjs" --url "$url" --chromium "$chromium" --seconds 6 \
-  --calibrate --screenshot "$artifacts/viewer-daemon.png" --json "$artifacts/viewer-daemon.json"
+# browser_check.mjs exits 77 when chromium cannot be started: a skip, or where a browser is
+# required, a failure.
+check() {
+  local rc=0
+  node "$src/tests/viewer/browser_check.mjs" --chromium "$chromium" "$@" || rc=$?
+  if [ "$rc" -eq 77 ] && [ "${SPARSEBODY_REQUIRE_BROWSER:-0}" = 1 ]; then
+    echo "SPARSEBODY_REQUIRE_BROWSER=1: the browser could not be started: failing" >&2
+    exit 1
+  fi
+  [ "$rc" -eq 0 ] || exit "$rc"
+}
+check --url "$url" --seconds 6 --calibrate --screenshot "$artifacts/viewer-daemon.png" \
+  --json "$artifacts/viewer-daemon.json"
 # The page's button reached the daemon: its status says so, and counts the browser.
 status="$("$cli" status --socket "$work/status.sock" --json)"
 echo "$status" | /usr/bin/python3 -c '
@@ -91,8 +102,8 @@ echo "== sparsebody view --bvh (the source motion beside the estimate)"
 "$cli" view --bvh "$work/demo/walk_and_reach.bvh" --port 0 > "$work/view.log" 2>&1 &
 pids+=($!)
 url="$(url_from "$work/view.log" "${pids[1]}")"
-node "$src/tests/viewer/browser_check.mjs" --url "$url" --chromium "$chromium" --seconds 4 \
-  --truth --screenshot "$artifacts/viewer-file.png" --json "$artifacts/viewer-file.json"
+check --url "$url" --seconds 4 --truth --screenshot "$artifacts/viewer-file.png" \
+  --json "$artifacts/viewer-file.json"
 kill -INT "${pids[1]}"
 wait "${pids[1]}" || true
 echo "viewer browser test: passed (screenshots in $artifacts)"

@@ -2,6 +2,8 @@
 // refuses, the WebSocket stream (hello, ticks, status, calibration), and that a slow or
 // stalled browser loses only its own ticks.
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <sys/socket.h>
 
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/beast/core.hpp>
@@ -10,10 +12,12 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/ws_client.hpp"
+#include "viewer/view_access.hpp"
 #include "viewer/view_messages.hpp"
 #include "viewer/view_server.hpp"
 #include "viewer/web_root.hpp"
@@ -44,6 +48,8 @@ void make_root(const std::filesystem::path& root) {
 struct Reply {
   unsigned status = 0;
   std::string content_type;
+  std::string frame_options;
+  std::string security_policy;
   std::string body;
   std::uint64_t content_length = 0;
 };
@@ -62,7 +68,8 @@ Reply request(std::uint16_t port, http::verb method, const std::string& target,
   parser.skip(method == http::verb::head);
   http::read(stream, buffer, parser);
   const auto& res = parser.get();
-  return {res.result_int(), std::string(res[http::field::content_type]), res.body(),
+  return {res.result_int(), std::string(res[http::field::content_type]), std::string(res["X-Frame-Options"]),
+          std::string(res["Content-Security-Policy"]), res.body(),
           res.has_content_length() ? std::stoull(std::string(res[http::field::content_length])) : 0};
 }
 
@@ -103,6 +110,9 @@ TEST_F(ViewServerTest, ServesThePageAndThreeFromDisk) {
   EXPECT_EQ(page.status, 200u);
   EXPECT_EQ(page.content_type, "text/html; charset=utf-8");
   EXPECT_NE(page.body.find("<title>sparsebody</title>"), std::string::npos);
+  // No other site may frame it (a click on Calibrate through a transparent frame).
+  EXPECT_EQ(page.frame_options, "DENY");
+  EXPECT_EQ(page.security_policy, "frame-ancestors 'none'");
   const Reply three = request(server_->port(), http::verb::get, "/vendor/three/build/three.module.js");
   EXPECT_EQ(three.status, 200u);
   EXPECT_EQ(three.content_type, "text/javascript; charset=utf-8");
@@ -225,7 +235,11 @@ TEST_F(ViewServerTest, StreamsHelloTicksAndStatus) {
     EXPECT_EQ((*tick)["index"], i);
     EXPECT_NEAR((*tick)["joints"][0].get<double>(), 0.01 * static_cast<double>(i), 1e-4);
   }
-  const auto status = page.read_type("status");
+  // A status built while the last tick was still being written counts it as not sent yet.
+  std::optional<json> status;
+  const auto until = std::chrono::steady_clock::now() + 5s;
+  while (std::chrono::steady_clock::now() < until && (!status || (*status)["viewer"]["sent"] != 5))
+    status = page.read_type("status", 1s);
   ASSERT_TRUE(status);
   EXPECT_EQ((*status)["text"], "seven ticks\n");
   EXPECT_EQ((*status)["status"]["ticks"], 7);
@@ -265,6 +279,14 @@ TEST_F(ViewServerTest, CalibrateButtonRunsTheHook) {
   EXPECT_EQ((*reply)["message"], "stand still");
   EXPECT_EQ(calls.load(), 1);
   page.send("garbage");
+  // Pressed again at once: not a second calibration (a page, or a script, repeating it).
+  page.send(R"({"type":"calibrate"})");
+  const auto again = page.read_type("calibration");
+  ASSERT_TRUE(again);
+  EXPECT_EQ((*again)["ok"], false);
+  EXPECT_NE((*again)["message"].get<std::string>().find("a moment ago"), std::string::npos);
+  EXPECT_EQ(calls.load(), 1);
+  std::this_thread::sleep_for(1100ms);
   page.send(R"({"type":"calibrate"})");
   ASSERT_TRUE(page.read_type("calibration"));
   EXPECT_EQ(calls.load(), 2);
@@ -329,6 +351,63 @@ TEST_F(ViewServerTest, AStalledBrowserIsClosed) {
   while (server_->stats().browsers > 0 && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(5ms);
   EXPECT_EQ(server_->stats().browsers, 0);
+}
+
+// A browser that takes nothing holds at most its ticks, one status and its replies: the
+// status twice a second does not pile up while it is waited on.
+TEST_F(ViewServerTest, AStuckBrowsersQueueStaysBounded) {
+  ViewServerOptions o;
+  o.status_every = 5ms;
+  o.stalled_after = 60s;
+  start(o);
+  WsClient stuck(server_->port(), origin(), 4096);
+  ASSERT_EQ(stuck.handshake(), "");
+  while (server_->stats().browsers < 1) std::this_thread::sleep_for(1ms);
+  // Until its socket's buffers are full and its queue overflows, then as long again.
+  std::int64_t most = 0;
+  std::uint64_t i = 0;
+  const auto until = std::chrono::steady_clock::now() + 20s;
+  for (std::uint64_t after = 0; after < 2000 && std::chrono::steady_clock::now() < until; ++i) {
+    (void)feed_->push(tick_at(i));
+    if (i % 8 == 0) std::this_thread::sleep_for(1ms);
+    most = std::max(most, server_->stats().queued);
+    after += server_->stats().ticks_dropped > 0;
+  }
+  EXPECT_GT(server_->stats().ticks_dropped, 0u) << i << " ticks";  // it did fill up
+  EXPECT_LE(most, static_cast<std::int64_t>(o.max_queued_ticks) + 3);  // ticks, a status, the hello, one in flight
+  EXPECT_EQ(server_->stats().browsers, 1);
+}
+
+// The documented limits, at their defaults: 16 browsers, 32 connections in all.
+TEST_F(ViewServerTest, DefaultLimitsAreSixteenBrowsersAndThirtyTwoConnections) {
+  start();
+  std::vector<std::unique_ptr<WsClient>> pages;
+  for (int i = 0; i < 16; ++i) {
+    pages.push_back(std::make_unique<WsClient>(server_->port(), origin()));
+    ASSERT_EQ(pages.back()->handshake(), "") << i;
+  }
+  WsClient seventeenth(server_->port(), origin());
+  EXPECT_NE(seventeenth.handshake(), "");
+  while (server_->stats().browsers < 16) std::this_thread::sleep_for(1ms);
+  // 16 more connections that send nothing yet are held (within the 5 s request timeout)...
+  boost::asio::io_context io;  // before the sockets: they are destroyed first
+  std::vector<std::unique_ptr<boost::asio::ip::tcp::socket>> idle;
+  for (int i = 0; i < 16; ++i) {
+    idle.push_back(std::make_unique<boost::asio::ip::tcp::socket>(io));
+    idle.back()->connect({boost::asio::ip::make_address("127.0.0.1"), server_->port()});
+  }
+  std::this_thread::sleep_for(200ms);
+  // ...and the 33rd is closed at once.
+  boost::asio::ip::tcp::socket extra(io);
+  extra.connect({boost::asio::ip::make_address("127.0.0.1"), server_->port()});
+  pollfd p{extra.native_handle(), POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 2000), 1) << "the 33rd connection was not closed";
+  char byte = 0;
+  EXPECT_LE(::recv(extra.native_handle(), &byte, 1, 0), 0);
+  for (auto& s : idle) {
+    pollfd q{s->native_handle(), POLLIN, 0};
+    EXPECT_EQ(::poll(&q, 1, 0), 0) << "an idle connection within the limit was closed";
+  }
 }
 
 TEST_F(ViewServerTest, TooManyBrowsersGetServiceUnavailable) {

@@ -33,7 +33,17 @@ export class LatencyPlot {
 
   add(now, latencyMs) {
     this.samples.push({ t: now, v: latencyMs });
+    this.trim(now);  // here too: a tab in the background draws nothing, but ticks still come
     this.dirty = true;
+  }
+
+  trim(now) {
+    while (this.samples.length && this.samples[0].t < now - WINDOW_MS) this.samples.shift();
+  }
+
+  // How many samples the plot shows now (the page state for tests).
+  get count() {
+    return this.samples.length;
   }
 
   // Called every animation frame: draws at most 10 times a second, and at least once a second
@@ -47,8 +57,8 @@ export class LatencyPlot {
   }
 
   draw(now) {
+    this.trim(now);
     const latency = this.samples;
-    while (latency.length && latency[0].t < now - WINDOW_MS) latency.shift();
     const plot = this.canvas;
     const dpr = window.devicePixelRatio || 1;
     const cssW = CSS_WIDTH;

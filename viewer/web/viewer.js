@@ -528,6 +528,7 @@ function frame(now) {
     updatePanel(now);
   }
   latencyPlot.drawIfDue(now);
+  S.latencySamples = latencyPlot.count;
 }
 
 updateCalibrate();

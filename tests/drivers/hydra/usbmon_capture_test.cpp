@@ -42,7 +42,6 @@ struct Traffic {
 // The usbmon events of a capture: the Hydra's reports and a mouse's, interleaved.
 template <class Write>
 void generate(const Traffic& t, Write&& write) {
-  UsbmonHeader h;
   if (t.enumeration) {
     // The descriptor exchange, as UsbmonWriter::write_enumeration writes it.
     write('E', kHydraStream, std::span<const std::uint8_t>{}, kStart - 1);

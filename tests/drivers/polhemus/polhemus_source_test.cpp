@@ -273,8 +273,8 @@ TEST(PolhemusSource, StreamsLosesAndReconnects) {
   for (const DeviceSample& s : got) {
     const WirePose& w = kPoses[index(s.device)];
     Pose in_base;
-    in_base.position = Vec3(w.x_cm, w.y_cm, w.z_cm) * 0.01;
-    in_base.orientation = Quat(w.qw, w.qx, w.qy, w.qz).normalized();
+    in_base.position = Vec3(static_cast<double>(w.x_cm), static_cast<double>(w.y_cm), static_cast<double>(w.z_cm)) * 0.01;
+    in_base.orientation = Quat(static_cast<double>(w.qw), static_cast<double>(w.qx), static_cast<double>(w.qy), static_cast<double>(w.qz)).normalized();
     const Pose want_pose = base.to_world(s.device, in_base);
     ASSERT_TRUE(s.pose.position.isApprox(want_pose.position, 1e-6)) << s.pose.position.transpose();
     ASSERT_NEAR(std::abs(s.pose.orientation.dot(want_pose.orientation)), 1.0, 1e-6);
@@ -345,8 +345,8 @@ TEST(PolhemusSource, ViperSetupAndStream) {
   for (const DeviceSample& s : got) {
     const WirePose& w = kPoses[index(s.device)];
     Pose in_base;
-    in_base.position = Vec3(w.x_cm, w.y_cm, w.z_cm) * 0.01;
-    in_base.orientation = Quat(w.qw, w.qx, w.qy, w.qz).normalized();
+    in_base.position = Vec3(static_cast<double>(w.x_cm), static_cast<double>(w.y_cm), static_cast<double>(w.z_cm)) * 0.01;
+    in_base.orientation = Quat(static_cast<double>(w.qw), static_cast<double>(w.qx), static_cast<double>(w.qy), static_cast<double>(w.qz)).normalized();
     ASSERT_TRUE(s.pose.position.isApprox(base.to_world(s.device, in_base).position, 1e-6));
   }
   const SourceHealth h = source->health();

@@ -33,7 +33,7 @@ void expect_pose(const DeviceSample& got, DeviceRole role, const WirePose& want)
   EXPECT_NEAR(got.pose.position.x(), static_cast<double>(want.x_cm) * 0.01, 1e-6);
   EXPECT_NEAR(got.pose.position.y(), static_cast<double>(want.y_cm) * 0.01, 1e-6);
   EXPECT_NEAR(got.pose.position.z(), static_cast<double>(want.z_cm) * 0.01, 1e-6);
-  const Quat q(want.qw, want.qx, want.qy, want.qz);
+  const Quat q(static_cast<double>(want.qw), static_cast<double>(want.qx), static_cast<double>(want.qy), static_cast<double>(want.qz));
   EXPECT_NEAR(std::abs(got.pose.orientation.dot(q.normalized())), 1.0, 1e-6);
   EXPECT_NEAR(got.pose.orientation.norm(), 1.0, 1e-12);
 }

@@ -18,6 +18,10 @@
 
 namespace sparsebody::testing {
 
+// liblo's LO_TT_IMMEDIATE is a C99 compound literal, which C++ does not have (clang says so).
+inline const lo_timetag kLoImmediate{0U, 1U};
+
+
 using Bytes = std::vector<std::byte>;
 
 // Serialises and frees `m`.

@@ -30,7 +30,7 @@ TEST(VmcInputRealTime, ADatagramAllocatesNothing) {
 
   // Encoded up front (liblo allocates).
   const auto frame = [](float x) {
-    lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+    lo_bundle b = lo_bundle_new(testing::kLoImmediate);
     lo_bundle_add_message(b, "/VMC/Ext/Hmd/Pos", testing::vmc_pose("LHR-HMD", {x, 1.6f, 0, 0, 0, 0, 1}));
     lo_bundle_add_message(b, "/VMC/Ext/Con/Pos", testing::vmc_pose("LHR-L", {x - 0.3f, 1, 0.2f, 0, 0, 0, 1}));
     lo_bundle_add_message(b, "/VMC/Ext/Con/Pos", testing::vmc_pose("LHR-R", {x + 0.3f, 1, 0.2f, 0, 0, 0, 1}));

@@ -125,7 +125,7 @@ TEST(OscReader, ReadsNestedBundlesDepthFirstWithTheirTimetags) {
   lo_bundle innermost = lo_bundle_new(lo_timetag{9, 10});
   lo_bundle_add_message(innermost, "/innermost", with_int(3));
   lo_bundle_add_bundle(inner, innermost);
-  lo_bundle outer = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle outer = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(outer, "/first", with_int(0));
   lo_bundle_add_bundle(outer, inner);
   lo_bundle_add_message(outer, "/last", with_int(4));
@@ -147,10 +147,10 @@ TEST(OscReader, ReadsNestedBundlesDepthFirstWithTheirTimetags) {
 
 // A bundle holding a bundle ... `depth` deep, with one message in the innermost.
 Bytes nested(int depth) {
-  lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle b = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(b, "/deep", with_int(depth));
   for (int k = 1; k < depth; ++k) {
-    lo_bundle outer = lo_bundle_new(LO_TT_IMMEDIATE);
+    lo_bundle outer = lo_bundle_new(testing::kLoImmediate);
     lo_bundle_add_bundle(outer, b);
     b = outer;
   }
@@ -167,7 +167,7 @@ TEST(OscReader, LimitsHowDeepBundlesNest) {
 }
 
 TEST(OscReader, AcceptsAnEmptyBundle) {
-  const Bytes packet = serialise(lo_bundle_new(LO_TT_IMMEDIATE));
+  const Bytes packet = serialise(lo_bundle_new(testing::kLoImmediate));
   EXPECT_EQ(packet.size(), 16u);
   OscStatus s;
   EXPECT_TRUE(addresses(packet, &s).empty());
@@ -192,7 +192,7 @@ TEST(OscReader, RefusesEveryTruncationOfAMessage) {
 }
 
 TEST(OscReader, ABundleCutShortIsRefusedUnlessCutBetweenElements) {
-  lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle b = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(b, "/one", with_int(1));
   lo_bundle_add_message(b, "/two", with_int(2));
   const Bytes full = serialise(b);
@@ -232,7 +232,7 @@ TEST(OscReader, NamesEachMalformation) {
   EXPECT_EQ(error_of(testing::bytes_of(std::string_view("#bundlX\0\0\0\0\0\0\0\0\x01", 16))), OscError::bad_start);
 
   // Bundle elements: a good one, then its size field spoiled.
-  lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle b = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(b, "/one", with_int(1));
   const Bytes good = serialise(b);
   ASSERT_TRUE(check_osc_packet(view(good)).ok());
@@ -250,7 +250,7 @@ TEST(OscReader, NamesEachMalformation) {
 }
 
 TEST(OscReader, RefusesAPacketWholeWhenALaterElementIsBad) {
-  lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle b = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(b, "/one", with_int(1));
   lo_bundle_add_message(b, "/two", with_int(2));
   Bytes packet = serialise(b);
@@ -322,9 +322,9 @@ std::vector<Bytes> seeds() {
   lo_message_add_true(m);
   out.push_back(serialise(m, "/x"));
   lo_blob_free(blob);
-  lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle b = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(b, "/VMC/Ext/Hmd/Pos", testing::vmc_pose("H", {0, 1.6f, 0, 0, 0, 0, 1}));
-  lo_bundle inner = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle inner = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(inner, "/VMC/Ext/OK", with_int(1));
   lo_bundle_add_bundle(b, inner);
   out.push_back(serialise(b));

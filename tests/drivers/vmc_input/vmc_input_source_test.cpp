@@ -170,7 +170,7 @@ TEST(VmcInputSource, ConfiguredRolesABundleAndLocalPreferredOncePresent) {
   EXPECT_EQ(source->info().roles, (std::array<bool, kDeviceCount>{true, true, true}));
   testing::UdpSender send(testing::port_of(source->info().name));
 
-  lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+  lo_bundle b = lo_bundle_new(testing::kLoImmediate);
   lo_bundle_add_message(b, "/VMC/Ext/Tra/Pos", testing::vmc_pose("TRK-HEAD", {0, 1.7f, 0, 0, 0, 0, 1}));
   lo_bundle_add_message(b, "/VMC/Ext/Con/Pos", testing::vmc_pose("C-L", {-0.3f, 1, 0, 0, 0, 0, 1}));
   lo_bundle_add_message(b, "/VMC/Ext/Con/Pos", testing::vmc_pose("C-R", {0.3f, 1, 0, 0, 0, 0, 1}));

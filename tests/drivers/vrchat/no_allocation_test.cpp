@@ -39,7 +39,7 @@ TEST(VrchatRealTime, ADatagramAllocatesNothing) {
 
   // Encoded up front (liblo allocates).
   const auto frame = [](float x) {
-    lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+    lo_bundle b = lo_bundle_new(testing::kLoImmediate);
     lo_bundle_add_message(b, "/tracking/vrsystem/head/pose", six({x, 1.6f, 0, 5, 30, 0}));
     lo_bundle_add_message(b, "/tracking/vrsystem/leftwrist/pose",
                           six({x - 0.3f, 1, 0.2f, 0, 0, 90}));
