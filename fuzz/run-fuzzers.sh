@@ -17,6 +17,7 @@ cmake --build --preset asan -j"$(nproc)" --target fuzz_seed_corpus $(printf '%s_
 build=build/asan/fuzz
 runs="$build/long-run"
 mkdir -p "$runs"
+for t in "${targets[@]}"; do rm -f "$build"/crash-"$t"-*; done  # the crashes of this run only
 "$build/fuzz_seed_corpus" "$build/corpus" "$PWD" > /dev/null
 dict() {
   case "$1" in
@@ -46,11 +47,11 @@ printf '%-12s %14s %8s %8s %8s %s\n' target executions edges features corpus cra
 for t in "${targets[@]}"; do
   log="$runs/$t.log"
   execs="$(sed -n 's/^stat::number_of_executed_units: //p' "$log" | tail -1)"
-  last="$(grep -E '^#[0-9]+' "$log" | tail -1)"
+  last="$(grep -E '^#[0-9]+' "$log" | tail -1 || true)"
   cov="$(echo "$last" | sed -n 's/.*cov: \([0-9]*\).*/\1/p')"
   ft="$(echo "$last" | sed -n 's/.*ft: \([0-9]*\).*/\1/p')"
   corp="$(echo "$last" | sed -n 's/.*corp: \([0-9]*\).*/\1/p')"
-  crashes="$(ls "$build"/crash-"$t"-* 2> /dev/null | wc -l)"
+  crashes="$(find "$build" -maxdepth 1 -name "crash-$t-*" | wc -l)"
   printf '%-12s %14s %8s %8s %8s %s\n' "$t" "${execs:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$crashes"
 done
 echo "logs: $runs/"
