@@ -1,7 +1,7 @@
 #include "cli/command.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -13,9 +13,12 @@ CLI::Validator finite_range(double lo, double hi) {
   const std::string allowed = range.str();
   return CLI::Validator(
       [lo, hi, allowed](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || end != text.c_str() + text.size()) return "'" + text + "' is not a number";
+        // The whole text, in the C locale's notation ("0x10" and " 5" are not numbers here).
+        std::string_view t = text;
+        if (t.starts_with('+')) t.remove_prefix(1);
+        double v = 0;
+        const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (t.empty() || ec != std::errc() || end != t.data() + t.size()) return "'" + text + "' is not a number";
         if (!std::isfinite(v) || v < lo || v > hi) return "'" + text + "' is not a finite number in " + allowed;
         return {};
       },

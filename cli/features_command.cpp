@@ -5,9 +5,11 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli/command.hpp"
 #include "drivers/device_log/device_log_source.hpp"
+#include "core/text_file.hpp"
 #include "tracker/offline_replay.hpp"
 
 namespace sparsebody::cli {
@@ -32,14 +34,23 @@ int run_features(const FeaturesOptions& o) {
 
   // Streamed: a long log at a high rate has more feature text than memory (a 1.2 MB log at
   // 1000 Hz is gigabytes), so it goes out in pieces of about 1 MB. A file is written under
-  // a temporary name and renamed at the end, so that a failed run leaves none.
-  const std::string partial = o.out + ".partial";
+  // a temporary name and renamed at the end, so that a failed run leaves none; a device
+  // (/dev/null) or a pipe is written directly (core/text_file.hpp replacement_file).
+  const std::optional<std::string> target = o.out.empty() ? std::nullopt : replacement_file(o.out);
+  const bool renamed = target.has_value();
+  const std::string partial = renamed ? *target + ".partial" : o.out;
   std::FILE* out = o.out.empty() ? stdout : std::fopen(partial.c_str(), "wb");
   if (!out) return fail("features", Error{partial + ": cannot open for writing: " + std::strerror(errno)});
   bool write_failed = false;
+  int write_errno = 0;
+  const auto failed = [&] {
+    if (!write_failed) write_errno = errno != 0 ? errno : EIO;
+    write_failed = true;
+  };
   fmt::memory_buffer buf;
   const auto drain = [&] {
-    if (!write_failed && std::fwrite(buf.data(), 1, buf.size(), out) != buf.size()) write_failed = true;
+    errno = 0;
+    if (!write_failed && std::fwrite(buf.data(), 1, buf.size(), out) != buf.size()) failed();
     buf.clear();
   };
   const auto& names = feature_column_names();
@@ -54,11 +65,12 @@ int run_features(const FeaturesOptions& o) {
         if (buf.size() > (1u << 20)) drain();
       });
   drain();
-  write_failed = std::fflush(out) != 0 || write_failed;
-  const int write_errno = errno;
-  if (!o.out.empty()) write_failed = std::fclose(out) != 0 || write_failed;
+  errno = 0;
+  if (std::fflush(out) != 0) failed();
+  errno = 0;
+  if (!o.out.empty() && std::fclose(out) != 0) failed();
   const auto discard = [&] {
-    if (!o.out.empty()) std::remove(partial.c_str());
+    if (renamed) std::remove(partial.c_str());
   };
   if (!replayed) {
     discard();
@@ -76,7 +88,7 @@ int run_features(const FeaturesOptions& o) {
     return fail("features", Error{(o.out.empty() ? std::string("standard output") : partial) +
                                   ": write failed: " + std::strerror(write_errno) + " (disk full?)"});
   }
-  if (!o.out.empty() && std::rename(partial.c_str(), o.out.c_str()) != 0) {
+  if (renamed && std::rename(partial.c_str(), target->c_str()) != 0) {
     const std::string why = std::strerror(errno);
     discard();
     return fail("features", Error{o.out + ": cannot replace it with " + partial + ": " + why});

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <system_error>
 
 namespace sparsebody {
@@ -41,18 +42,32 @@ Status write_text_file(const std::string& path, const std::string& contents) {
   out << contents;
   // Closed here, not by the destructor, so that a full disk is an error and not a silently
   // short file.
+  errno = 0;
   out.close();
-  if (!out) return Error{path + ": write failed: " + std::strerror(errno) + " (disk full?)"};
+  if (!out) return Error{path + ": write failed: " + std::strerror(errno != 0 ? errno : EIO) + " (disk full?)"};
   return Ok{};
 }
 
+std::optional<std::string> replacement_file(const std::string& path) {
+  std::error_code ec;
+  // A link is followed: the file it names is replaced, and the link stays.
+  const std::filesystem::path target =
+      std::filesystem::is_symlink(path, ec) ? std::filesystem::weakly_canonical(path, ec) : std::filesystem::path(path);
+  const auto status = std::filesystem::status(target, ec);
+  // A device (/dev/null, a terminal), a pipe or a folder is never renamed over.
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) return std::nullopt;
+  return target.string();
+}
+
 Status replace_text_file(const std::string& path, const std::string& contents) {
-  const std::string temp = path + ".partial";
+  const auto target = replacement_file(path);
+  if (!target) return write_text_file(path, contents);
+  const std::string temp = *target + ".partial";
   if (Status written = write_text_file(temp, contents); !written) {
     std::remove(temp.c_str());
     return written;
   }
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+  if (std::rename(temp.c_str(), target->c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(temp.c_str());
     return Error{path + ": cannot replace it with " + temp + ": " + why};

@@ -228,6 +228,10 @@ class Service {
                static_cast<long long>(monotonic_now() / 1000));
     spdlog::info("reloading {}", file_);
     reloading_.store(true);
+    struct Reloaded {  // cleared however reload() leaves
+      std::atomic<bool>& flag;
+      ~Reloaded() { flag.store(false); }
+    } reloaded{reloading_};
     auto config = load_daemon_config(file_);
     if (!config) {
       log_lines(spdlog::level::err, "reload failed, keeping the running config: ",
@@ -247,7 +251,6 @@ class Service {
       install(std::move(next.value()));
       spdlog::info("reloaded {}", file_);
     }
-    reloading_.store(false);
     sd_notify(0, "READY=1");
   }
 

@@ -17,7 +17,11 @@ cmake --build --preset asan -j"$(nproc)" --target fuzz_seed_corpus $(printf '%s_
 build=build/asan/fuzz
 runs="$build/long-run"
 mkdir -p "$runs"
-for t in "${targets[@]}"; do rm -f "$build"/crash-"$t"-*; done  # the crashes of this run only
+# The crashes of this run only: an earlier run's are kept in long-run/previous/.
+mkdir -p "$runs/previous"
+for t in "${targets[@]}"; do
+  find "$build" -maxdepth 1 -name "crash-$t-*" -exec mv -t "$runs/previous/" {} +
+done
 "$build/fuzz_seed_corpus" "$build/corpus" "$PWD" > /dev/null
 dict() {
   case "$1" in

@@ -101,11 +101,11 @@ void BrowserSocket::on_read(beast::error_code ec) {
   if (ec) return finish();  // closed, too large, a protocol error
   const std::string text = beast::buffers_to_string(in_.data());
   in_.consume(in_.size());
+  read();  // re-armed first: a hook that throws (counted by run_io_thread) stops no reading
   if (parse_view_request(text) == "calibrate")
     answer_calibrate();
   else
     ++state_->http.refused;
-  read();
 }
 
 void BrowserSocket::answer_calibrate() {

@@ -152,6 +152,11 @@ TEST(FeaturesCli, AFailedWriteIsAnErrorAndLeavesNoFile) {
   ASSERT_EQ(run("features --log " + log + " --out " + target, out), 0) << out;
   EXPECT_TRUE(fs::exists(target));
   EXPECT_FALSE(fs::exists(target + ".partial"));
+  // A device is written, never renamed over (as root, /dev/null.partial renamed onto
+  // /dev/null would replace the device node).
+  ASSERT_EQ(run("features --log " + log + " --out /dev/null", out), 0) << out;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_FALSE(fs::exists("/dev/null.partial"));
   // Standard output on a full disk (/dev/full refuses every write).
   const std::string err = (dir / "err.txt").string();
   const int code = std::system((std::string(SPARSEBODY_CLI) + " features --log " + log + " --rate 240 > /dev/full 2> " + err).c_str());

@@ -118,6 +118,13 @@ TEST_F(CalibrationFile, AFailedSaveLeavesTheOldFileWhole) {
   auto back = load_calibration(path);
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back.value().headset_height_m, 1.71);
+  // A symlink stays a symlink: the file it names is replaced.
+  std::filesystem::remove(path + ".partial");
+  const std::string link = temp.file("link.toml");
+  std::filesystem::create_symlink(path, link);
+  ASSERT_TRUE(save_calibration(link, other).ok());
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+  EXPECT_EQ(load_calibration(path).value().headset_height_m, 1.5);
   // A full disk (Linux's /dev/full refuses every write with ENOSPC) is an error, not a
   // silently short file.
   const Status full = write_text_file("/dev/full", std::string(1 << 16, 'x'));
