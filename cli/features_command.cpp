@@ -88,11 +88,9 @@ int run_features(const FeaturesOptions& o) {
     return fail("features", Error{(o.out.empty() ? std::string("standard output") : partial) +
                                   ": write failed: " + std::strerror(write_errno) + " (disk full?)"});
   }
-  if (renamed && std::rename(partial.c_str(), target->c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    discard();
-    return fail("features", Error{o.out + ": cannot replace it with " + partial + ": " + why});
-  }
+  if (renamed)
+    if (Status replaced = rename_replacement(partial, *target, o.out); !replaced)
+      return fail("features", replaced.error());
   const InputStats& s = run.stats;
   std::uint64_t rejected = 0;
   for (const auto& d : s.device) rejected += d.rejected();

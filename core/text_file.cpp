@@ -67,12 +67,14 @@ Status replace_text_file(const std::string& path, const std::string& contents) {
     std::remove(temp.c_str());
     return written;
   }
-  if (std::rename(temp.c_str(), target->c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(temp.c_str());
-    return Error{path + ": cannot replace it with " + temp + ": " + why};
-  }
-  return Ok{};
+  return rename_replacement(temp, *target, path);
+}
+
+Status rename_replacement(const std::string& temp, const std::string& target, const std::string& shown) {
+  if (std::rename(temp.c_str(), target.c_str()) == 0) return Ok{};
+  const std::string why = std::strerror(errno);
+  std::remove(temp.c_str());
+  return Error{shown + ": cannot replace it with " + temp + ": " + why};
 }
 
 }  // namespace sparsebody

@@ -21,5 +21,7 @@ Status write_text_file(const std::string& path, const std::string& contents);
 Status replace_text_file(const std::string& path, const std::string& contents);
 // What replace_text_file renames over for `path`, or nullopt when it writes it directly.
 std::optional<std::string> replacement_file(const std::string& path);
+// Renames a finished `temp` over `target` (removing `temp` if it cannot); errors name `shown`.
+Status rename_replacement(const std::string& temp, const std::string& target, const std::string& shown);
 
 }  // namespace sparsebody

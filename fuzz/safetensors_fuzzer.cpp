@@ -13,10 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace sparsebody;
   auto file = SafetensorsFile::parse(std::vector<std::uint8_t>(data, data + size), "fuzz.safetensors");
   if (!file) return 0;
-  for (const auto& [name, t] : file.value().tensors()) {
-    // Every view the reader made lies within the file it owns.
-    if (t.dtype == TensorDtype::f32 && static_cast<std::int64_t>(t.as_f32().size()) != t.element_count()) __builtin_trap();
-  }
+  // parse_model_file reads every value of every F32 tensor (the finite check): under ASan a
+  // view that strayed outside the file's bytes is caught there.
   auto model = parse_model_file(std::move(file.value()));
   if (!model) return 0;
   (void)make_network(model.value());

@@ -110,8 +110,9 @@ void BrowserSocket::on_read(beast::error_code ec) {
 
 void BrowserSocket::answer_calibrate() {
   const auto now = Clock::now();
-  std::pair<bool, std::string> answer{false, "this viewer plays a file: there is nothing to calibrate"};
+  std::pair<bool, std::string> answer;
   if (!state_->hooks.calibrate) {
+    answer = {false, "this viewer plays a file: there is nothing to calibrate"};
   } else if (last_calibrate_ != Clock::time_point{} && now - last_calibrate_ < kCalibrateEvery) {
     answer = {false, "a calibration was started a moment ago; press again in a second to restart it"};
   } else {
